@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
                         {"c: axisymmetric 0.1 mm", geometry::Dimension::axisymmetric, 1e-4}};
   // p-steps/s is wall-clock throughput; per CPU-s divides by the process CPU time instead (the
   // figure to compare on a loaded machine; equal to wall-clock for one thread on an idle one).
+  std::printf("pair passes: %s\n", solver::Simulation::fma_passes_available()
+                                       ? "AVX2 + FMA build (SPHIELD_ISA=baseline for the baseline x86-64 one)"
+                                       : "baseline x86-64 build");
   std::printf("%-24s %9s %8s %7s %8s %7s %14s %14s\n", "case", "particles", "nbrs", "steps", "rebuilds", "threads", "p-steps/s",
               "per CPU-s");
   for (const auto& s : specs) {

@@ -14,6 +14,17 @@ target_link_libraries(sphield_solver
   PUBLIC sphield::geometry Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE sphield::warnings hdf5::hdf5 fmt::fmt)
 target_compile_options(sphield_solver PRIVATE $<$<CONFIG:Release>:-O3>)
+# Neither errno from math functions nor floating-point exception flags are used anywhere; without
+# them sqrt and guarded (selected) arithmetic can be vectorised (the pair passes' kernel batches).
+# Neither option changes a computed value.
+target_compile_options(sphield_solver PRIVATE -fno-math-errno -fno-trapping-math)
+# The pair passes add each pair's halves from two code paths (inside a block, across a block
+# boundary: see solver/detail/pair_passes.inc); they must round alike for the thread-count
+# independence. With fused multiply-adds (the AVX2 + FMA build), the basic-block (SLP)
+# vectoriser packed the same source differently in the two paths and the fusions differed
+# (1 and 2 threads then disagreed in the last bits); without it they agree (bench cases a, b, c
+# and the [threads] tests, GCC 12). Loop vectorisation (the kernel batches) stays on.
+set_source_files_properties(simulation.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 
 add_executable(sphield-solve sphield_solve_main.cpp)
 target_link_libraries(sphield-solve PRIVATE sphield::solver sphield::warnings CLI11::CLI11 fmt::fmt)

@@ -106,6 +106,14 @@ class Simulation {
   [[nodiscard]] const std::vector<double>& masses() const { return m_; }
   [[nodiscard]] const geometry::Case& case_definition() const { return case_; }
 
+  /// Whether this build and CPU can run the AVX2 + FMA build of the pair passes (x86-64 with
+  /// both; the environment variable SPHIELD_ISA=baseline turns it off for a run).
+  [[nodiscard]] static bool fma_passes_available();
+  /// Chooses the pair passes' build (false: baseline x86-64); true is ignored where unavailable.
+  /// The two agree to round-off (fused multiply-adds), not bit for bit.
+  void use_fma_passes(bool on) { fma_ = on && fma_passes_available(); }
+  [[nodiscard]] bool fma_passes() const { return fma_; }
+
  private:
   Simulation() = default;
   void initialise_derived();
@@ -115,9 +123,12 @@ class Simulation {
   void refresh_ghost_stress();
   void update_materials(double dt);
   void compute_initial_rates();
+  // The pair passes, each in a baseline and an AVX2 + FMA build (solver/detail/pair_passes.inc).
   template <int D, bool Axi, bool Thermal, bool Correct> void gradient_pass();
+  template <int D, bool Axi, bool Thermal, bool Correct> void gradient_pass_fma();
   template <int D, bool Axi> void gradient_pass_for();
   template <int D, bool Axi, bool Correct> void force_pass();
+  template <int D, bool Axi, bool Correct> void force_pass_fma();
   template <int D, bool Axi> void force_pass_for();
   void run_gradient_pass();
   void run_force_pass();
@@ -144,6 +155,7 @@ class Simulation {
   std::optional<Kernel> kernel_;
   std::vector<Material> body_material_;  // by body id
   bool thermal_ = false;
+  bool fma_ = fma_passes_available();  // run the AVX2 + FMA build of the pair passes
   double q0_shape_ = 1;                  // kernel shape at the initial spacing (artificial stress)
 
   std::size_t n_ = 0;       // real particles

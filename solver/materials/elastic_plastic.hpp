@@ -48,7 +48,8 @@ class ElasticPlasticModel {
 
 /// Jaumann update of a deviatoric stress: S + dt (2 G D' + W S - S W), for all models.
 [[nodiscard]] Mat3 jaumann_elastic_trial(const Mat3& S, const Mat3& L, double shear_modulus, double dt);
-/// Radial return of S onto sqrt(3/2 S:S) <= Y; returns the equivalent plastic strain increment.
+/// Radial return of the symmetric S onto sqrt(3/2 S:S) <= Y; returns the equivalent plastic
+/// strain increment.
 double radial_return(Mat3& S, double yield_stress, double shear_modulus);
 
 }  // namespace sphield::solver

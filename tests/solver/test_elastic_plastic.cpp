@@ -86,3 +86,27 @@ TEST_CASE("tension beyond the cutoff fails the particle: no tension, no shear af
   CHECK(mp.pressure > 0);
   CHECK(mp.deviatoric_stress.norm() == 0.0);
 }
+
+TEST_CASE("the component-wise Jaumann update equals the matrix form for a general L", "[unit][strength]") {
+  // jaumann_elastic_trial works on the six components of S; the reference here is the textbook
+  // matrix form S + dt (2 G D' + W S - S W), made deviatoric. Tolerance 1e-14 of |S|: round-off
+  // of a few operations on numbers of the size of |S| and G |L| dt.
+  const double G = 27.6e9, dt = 1e-8;
+  Mat3 L;
+  L << 1.3e4, -2.1e4, 0.7e4, 3.3e4, -0.4e4, 1.9e4, -2.6e4, 0.8e4, 2.2e4;
+  Mat3 S;
+  S << 1.1e8, 0.3e8, -0.6e8, 0.3e8, -0.4e8, 0.9e8, -0.6e8, 0.9e8, -0.7e8;
+  const Mat3 D = 0.5 * (L + L.transpose()), W = 0.5 * (L - L.transpose());
+  Mat3 expected = S + dt * (2.0 * G * (D - D.trace() / 3.0 * Mat3::Identity()) + W * S - S * W);
+  expected -= expected.trace() / 3.0 * Mat3::Identity();
+  const Mat3 got = jaumann_elastic_trial(S, L, G, dt);
+  CHECK((got - expected).cwiseAbs().maxCoeff() < 1e-14 * S.norm());
+  CHECK((got - got.transpose()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(std::abs(got.trace()) < 1e-14 * S.norm());
+  // The radial return's equivalent stress is that of the full double contraction.
+  Mat3 big = 10.0 * S;
+  const double vm = std::sqrt(1.5 * big.cwiseProduct(big).sum());
+  const double deps = radial_return(big, 0.29e9, G);
+  CHECK(deps == Approx((vm - 0.29e9) / (3.0 * G)).epsilon(1e-13));
+  CHECK(std::sqrt(1.5 * big.cwiseProduct(big).sum()) == Approx(0.29e9).epsilon(1e-13));
+}

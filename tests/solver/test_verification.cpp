@@ -671,6 +671,48 @@ TEST_CASE("one and two threads give the same run bit for bit", "[verification][t
   REQUIRE(one.pressure == two.pressure);
 }
 
+TEST_CASE("the AVX2 + FMA pair passes agree with the baseline ones to round-off", "[verification][threads]") {
+  // Simulation picks the AVX2 + FMA build of the pair passes where the CPU has it; fused
+  // multiply-adds round differently, nothing else differs. A 3 km/s impact to 0.4 us (~170
+  // steps, shock and plasticity included): positions within 1e-12 of the plate width,
+  // velocities within 1e-9 of the impact speed, pressures within 1e-9 of the peak. Round-off
+  // is ~1e-16 per operation; measured here (GCC 12, Zen 5): 7e-17, 1e-15 and 2e-15 of those.
+  // The margin covers round-off growth through the shock; a real difference in the physics
+  // (a term lost in one build) is far above it.
+  if (!Simulation::fma_passes_available()) {
+    WARN("this CPU (or build) has no AVX2 + FMA pair passes: nothing to compare");
+    return;
+  }
+  auto c = sphere_on_plate(Dimension::planar, 0.25e-3, 4e-3, 3000.0, 2e-3, 12e-3, 0.4e-6);
+  const auto layout = geometry::generate_layout(c);
+  auto run = [&](bool fma) {
+    Simulation s(c, layout);
+    s.use_fma_passes(fma);
+    REQUIRE(s.fma_passes() == fma);
+    run_to(s, c.end_time_s);
+    return s.snapshot();
+  };
+  const auto base = run(false);
+  const auto fast = run(true);
+  REQUIRE(base.size() == fast.size());
+  double dx = 0, dv = 0, dp = 0, pmax = 0;
+  bool identical = true;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    for (std::size_t d = 0; d < 2; ++d) {
+      dx = std::max(dx, std::abs(base.position[i][d] - fast.position[i][d]));
+      dv = std::max(dv, std::abs(base.velocity[i][d] - fast.velocity[i][d]));
+    }
+    dp = std::max(dp, std::abs(base.pressure[i] - fast.pressure[i]));
+    pmax = std::max(pmax, std::abs(base.pressure[i]));
+    identical = identical && base.pressure[i] == fast.pressure[i];
+  }
+  WARN("FMA vs baseline passes: max |dx| " << dx << " m, |dv| " << dv << " m/s, |dp| " << dp << " Pa (peak " << pmax << ")");
+  CHECK(!identical);  // the two builds did run different code
+  CHECK(dx < 1e-12 * 12e-3);
+  CHECK(dv < 1e-9 * 3000.0);
+  CHECK(dp < 1e-9 * pmax);
+}
+
 namespace {
 
 // A free (unclamped) elastic plate, 0.1 x 0.01 m, 6 layers, set bending and drifting by an
