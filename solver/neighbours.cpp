@@ -92,29 +92,57 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
   const double r2 = radius * radius;
   const int dim = p.dim;
   const int zr = dim == 3 ? 1 : 0;
+  // Coordinates in cell order: a cell's candidates are then contiguous in memory.
+  {
+    const double* xs[3] = {p.x, p.y, p.z};
+    for (int d = 0; d < dim; ++d) {
+      auto& s = out.scratch_sorted_x[d];
+      s.resize(p.size);
+#pragma omp parallel for schedule(static)
+      for (std::int64_t k = 0; k < npts; ++k) s[static_cast<std::size_t>(k)] = xs[d][sorted[static_cast<std::size_t>(k)]];
+    }
+  }
+  const double* sx = out.scratch_sorted_x[0].data();
+  const double* sy = out.scratch_sorted_x[1].data();
+  const double* sz = dim == 3 ? out.scratch_sorted_x[2].data() : nullptr;
 
-  auto visit = [&](std::size_t i, auto&& emit) {
+  // Appends i's neighbours to buffer[w ...] (growing it as needed) and returns the new end. The
+  // candidates of a cell are tested branch-free: each is written, and the end advances past it
+  // only if it is inside the radius (and not i itself).
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& buffer, std::size_t w) {
     const auto c = g.coords(p, i);
     const double xi = p.x[i], yi = p.y[i], zi = dim == 3 ? p.z[i] : 0.0;
+    const auto self = static_cast<std::uint32_t>(i);
     for (int dz = -zr; dz <= zr; ++dz) {
       const std::int64_t cz = c[2] + dz;
       if (cz < 0 || cz >= g.n[2]) continue;
       for (int dy = -1; dy <= 1; ++dy) {
         const std::int64_t cy = c[1] + dy;
         if (cy < 0 || cy >= g.n[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::int64_t cx = c[0] + dx;
-          if (cx < 0 || cx >= g.n[0]) continue;
-          const auto cell = static_cast<std::size_t>(g.index({cx, cy, cz}));
-          for (std::uint32_t k = cell_start[cell]; k < cell_start[cell + 1]; ++k) {
+        // The three cells cx - 1 .. cx + 1 of a row are consecutive in the cell order.
+        const std::int64_t cx0 = std::max<std::int64_t>(c[0] - 1, 0), cx1 = std::min<std::int64_t>(c[0] + 1, g.n[0] - 1);
+        const std::uint32_t k0 = cell_start[static_cast<std::size_t>(g.index({cx0, cy, cz}))];
+        const std::uint32_t k1 = cell_start[static_cast<std::size_t>(g.index({cx1, cy, cz})) + 1];
+        if (buffer.size() < w + (k1 - k0)) buffer.resize(std::max<std::size_t>(2 * buffer.size(), w + (k1 - k0)));
+        std::uint32_t* dst = buffer.data();
+        if (dim == 3) {
+          for (std::uint32_t k = k0; k < k1; ++k) {
+            const double ddx = sx[k] - xi, ddy = sy[k] - yi, ddz = sz[k] - zi;
             const std::uint32_t j = sorted[k];
-            if (j == i) continue;
-            const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = dim == 3 ? p.z[j] - zi : 0.0;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < r2) emit(j);
+            dst[w] = j;
+            w += static_cast<std::size_t>((ddx * ddx + ddy * ddy + ddz * ddz < r2) & (j != self));
+          }
+        } else {
+          for (std::uint32_t k = k0; k < k1; ++k) {
+            const double ddx = sx[k] - xi, ddy = sy[k] - yi;
+            const std::uint32_t j = sorted[k];
+            dst[w] = j;
+            w += static_cast<std::size_t>((ddx * ddx + ddy * ddy < r2) & (j != self));
           }
         }
       }
     }
+    return w;
   };
 
   out.radius = radius;
@@ -128,13 +156,13 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
 #pragma omp single
     out.scratch_thread.resize(threads);
     auto& buffer = out.scratch_thread[t];
-    buffer.clear();
+    std::size_t used = 0;  // buffer[0, used) holds this thread's lists (the rest is room)
     const std::size_t lo = n_query * t / threads, hi = n_query * (t + 1) / threads;
     for (std::size_t i = lo; i < hi; ++i) {
-      const std::size_t before = buffer.size();
       // Deterministic order within each particle's list: by cell, then by index within a cell.
-      visit(i, [&](std::uint32_t j) { buffer.push_back(j); });
-      out.offsets[i + 1] = static_cast<std::uint32_t>(buffer.size() - before);
+      const std::size_t before = used;
+      used = visit(i, buffer, used);
+      out.offsets[i + 1] = static_cast<std::uint32_t>(used - before);
     }
 #pragma omp barrier
 #pragma omp single
@@ -142,7 +170,7 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
       std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
       out.indices.resize(out.offsets.back());
     }
-    std::copy(buffer.begin(), buffer.end(), out.indices.begin() + out.offsets[lo]);
+    std::copy(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(used), out.indices.begin() + out.offsets[lo]);
   }
 }
 

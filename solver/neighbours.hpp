@@ -16,6 +16,7 @@ struct NeighbourList {
   // Work arrays of build_neighbour_list(), kept so that rebuilds do not allocate.
   std::vector<std::int64_t> scratch_cell_of;
   std::vector<std::uint32_t> scratch_cell_start, scratch_sorted, scratch_fill;
+  std::vector<double> scratch_sorted_x[3];  // coordinates in cell order (the candidate loops stream them)
   std::vector<std::vector<std::uint32_t>> scratch_thread;  // one list buffer per thread
   [[nodiscard]] std::size_t count(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
 };
