@@ -168,7 +168,9 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
 #pragma omp single
     {
       std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
-      out.indices.resize(out.offsets.back());
+      const std::size_t total = out.offsets.back();
+      if (out.indices.capacity() < total) out.indices.reserve(total + total / 4);  // lists grow in an impact
+      out.indices.resize(total);
     }
     std::copy(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(used), out.indices.begin() + out.offsets[lo]);
   }

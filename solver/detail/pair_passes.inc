@@ -23,10 +23,16 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
     rec[j].h = h_[j];
     rec[j].volume = vol_[j];
   }
-  pair_j_.resize(nbr_.indices.size());
-  pair_f_.resize(nbr_.indices.size());
-  pair_h_.resize(nbr_.indices.size());
-  if (art_stress) pair_fn_.resize(nbr_.indices.size());
+  // Sized like the neighbour list, with a quarter spare when they grow: an impact's lists grow
+  // for a while, and each reallocation copies and page-faults megabytes.
+  auto size_like_list = [n = nbr_.indices.size()](auto& v) {
+    if (v.capacity() < n) v.reserve(n + n / 4);
+    v.resize(n);
+  };
+  size_like_list(pair_j_);
+  size_like_list(pair_f_);
+  size_like_list(pair_h_);
+  if (art_stress) size_like_list(pair_fn_);
   pair_count_.resize(n_);
   pair_lower_.resize(n_);
   auto& sums_store = gradient_sums<D>();
