@@ -16,6 +16,7 @@
 #include "geometry/input_error.hpp"
 #include "geometry/particle_file.hpp"
 #include "solver/detail/checkpoint_io.hpp"
+#include "solver/detail/positive_part.hpp"
 
 namespace sphield::solver {
 namespace {
@@ -39,6 +40,8 @@ double model_shear_modulus(const Material& m) {
       m.model);
 }
 
+}  // namespace
+
 /// Positive part of a symmetric tensor's spectral decomposition (for the artificial stress).
 /// 2-D: closed form (eigenvalues of the in-plane 2x2 block; the out-of-plane component does not
 /// enter the 2-D pair sums). 3-D: Eigen's direct (analytic) 3x3 solver.
@@ -46,6 +49,9 @@ Mat3 positive_part(const Mat3& s, int dim) {
   Mat3 out = Mat3::Zero();
   if (dim == 2) {
     const double a = s(0, 0), b = s(1, 1), c = s(0, 1);
+    // Compressed material (most of an impact): both eigenvalues <= 0 (trace <= 0, det >= 0),
+    // decided without the square root.
+    if (a + b <= 0 && a * b - c * c >= 0) return out;
     const double mean = 0.5 * (a + b), half_diff = 0.5 * (a - b);
     const double rad = std::sqrt(half_diff * half_diff + c * c);
     const double l1 = mean + rad, l2 = mean - rad;
@@ -61,6 +67,10 @@ Mat3 positive_part(const Mat3& s, int dim) {
     out(0, 1) = out(1, 0) = l1 * n01;
     return out;
   }
+  // Negative semi-definite (every principal minor of -s >= 0): nothing positive, no eigensolver.
+  const double m01 = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1), m02 = s(0, 0) * s(2, 2) - s(0, 2) * s(0, 2);
+  const double m12 = s(1, 1) * s(2, 2) - s(1, 2) * s(1, 2);
+  if (s(0, 0) <= 0 && s(1, 1) <= 0 && s(2, 2) <= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 && s.determinant() <= 0) return out;
   Eigen::SelfAdjointEigenSolver<Mat3> es;
   es.computeDirect(s);
   for (int k = 0; k < 3; ++k) {
@@ -68,8 +78,6 @@ Mat3 positive_part(const Mat3& s, int dim) {
   }
   return out;
 }
-
-}  // namespace
 
 Simulation::Simulation(const geometry::Case& c, const geometry::ParticleSet& layout) : case_(c) {
   layout.check_consistent();

@@ -2,7 +2,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 
+#include <Eigen/Eigenvalues>
+
+#include "solver/detail/positive_part.hpp"
 #include "solver/materials/elastic_plastic.hpp"
 
 using namespace sphield::solver;
@@ -109,4 +113,50 @@ TEST_CASE("the component-wise Jaumann update equals the matrix form for a genera
   const double deps = radial_return(big, 0.29e9, G);
   CHECK(deps == Approx((vm - 0.29e9) / (3.0 * G)).epsilon(1e-13));
   CHECK(std::sqrt(1.5 * big.cwiseProduct(big).sum()) == Approx(0.29e9).epsilon(1e-13));
+}
+
+TEST_CASE("positive part of a symmetric tensor equals its spectral reference", "[unit][strength]") {
+  // positive_part (the artificial stress's input) against an independent eigendecomposition
+  // (Eigen's iterative solver): random tensors of all sign patterns, including the compressed
+  // ones it decides without eigenvalues. Tolerance 1e-12 of |s|: round-off of a closed-form
+  // (2-D) or direct (3-D) solver against an iterative one.
+  auto reference = [](const Mat3& s, int dim) {
+    Mat3 out = Mat3::Zero();
+    if (dim == 2) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(s.topLeftCorner<2, 2>());
+      for (int k = 0; k < 2; ++k)
+        if (es.eigenvalues()(k) > 0)
+          out.topLeftCorner<2, 2>() += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+      return out;
+    }
+    const Eigen::SelfAdjointEigenSolver<Mat3> es(s);
+    for (int k = 0; k < 3; ++k)
+      if (es.eigenvalues()(k) > 0) out += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+    return out;
+  };
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // deterministic LCG in [-1, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ULL << 52) - 1.0;
+  };
+  int compressed = 0, mixed = 0;
+  for (int dim : {2, 3}) {
+    for (int n = 0; n < 2000; ++n) {
+      Mat3 s;
+      const double shift = 2.0 * uniform();  // moves the spectrum: all-negative to all-positive
+      for (int a = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) s(a, b) = s(b, a) = uniform() + (a == b ? shift : 0.0);
+      s *= 1e6;
+      const Mat3 got = positive_part(s, dim);
+      const Mat3 want = reference(s, dim);
+      REQUIRE((got - want).cwiseAbs().maxCoeff() <= 1e-12 * s.norm());
+      Mat3 whole = s;  // what an all-positive spectrum gives back
+      if (dim == 2) { whole.row(2).setZero(); whole.col(2).setZero(); }
+      if (want.isZero(0.0)) ++compressed;
+      else if ((want - whole).cwiseAbs().maxCoeff() > 1e-9 * s.norm()) ++mixed;
+    }
+  }
+  // Both the shortcut and the eigenvalue path were exercised.
+  CHECK(compressed > 200);
+  CHECK(mixed > 200);
 }
