@@ -253,7 +253,10 @@ void Simulation::make_ghosts() {
 }
 
 void Simulation::refresh_ghost_kinematics() {
-  for (std::size_t g = n_; g < n_total_; ++g) {
+  const auto ghosts = static_cast<std::int64_t>(n_total_ - n_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t gg = 0; gg < ghosts; ++gg) {
+    const std::size_t g = n_ + static_cast<std::size_t>(gg);
     const auto s = ghost_source_[g - n_];
     const auto mask = ghost_mirror_[g - n_];
     const double sx = (mask & 1) ? -1.0 : 1.0, sy = (mask & 2) ? -1.0 : 1.0;
@@ -266,7 +269,10 @@ void Simulation::refresh_ghost_kinematics() {
 }
 
 void Simulation::refresh_ghost_stress() {
-  for (std::size_t g = n_; g < n_total_; ++g) {
+  const auto ghosts = static_cast<std::int64_t>(n_total_ - n_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t gg = 0; gg < ghosts; ++gg) {
+    const std::size_t g = n_ + static_cast<std::size_t>(gg);
     const auto s = ghost_source_[g - n_];
     const auto mask = ghost_mirror_[g - n_];
     const double sx = (mask & 1) ? -1.0 : 1.0, sy = (mask & 2) ? -1.0 : 1.0;
@@ -586,7 +592,9 @@ double Simulation::step(double limit) {
   }
   if (axi_) {
     // A particle cannot cross the axis: reflect it (only at extreme convergence on the axis).
-    for (std::size_t i = 0; i < n_; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       const double rmin = 1e-3 * h0_[i];
       if (x_[0][i] < rmin) { x_[0][i] = std::max(-x_[0][i], rmin); v_[0][i] = std::abs(v_[0][i]); }
     }
