@@ -24,7 +24,9 @@ target_compile_options(sphield_solver PRIVATE -fno-math-errno -fno-trapping-math
 # vectoriser packed the same source differently in the two paths and the fusions differed
 # (1 and 2 threads then disagreed in the last bits); without it they agree (bench cases a, b, c
 # and the [threads] tests, GCC 12). Loop vectorisation (the kernel batches) stays on.
-set_source_files_properties(simulation.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(simulation.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()
 
 add_executable(sphield-solve sphield_solve_main.cpp)
 target_link_libraries(sphield-solve PRIVATE sphield::solver sphield::warnings CLI11::CLI11 fmt::fmt)
