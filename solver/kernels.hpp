@@ -24,26 +24,39 @@ class Kernel {
   /// Shape f(q) without normalisation.
   [[nodiscard]] double shape(double q) const {
     if (q >= 2.0) return 0.0;
-    if (kind_ == geometry::KernelKind::cubic_spline) {
-      if (q < 1.0) return 1.0 - 1.5 * q * q + 0.75 * q * q * q;
-      const double t = 2.0 - q;
-      return 0.25 * t * t * t;
+    if (kind_ == geometry::KernelKind::cubic_spline) return cubic_shape(q);
+    if (dim_ == 1) {
+      const double t = 1.0 - 0.5 * q;
+      return t * t * t * (1.5 * q + 1.0);
     }
-    const double t = 1.0 - 0.5 * q;
-    if (dim_ == 1) return t * t * t * (1.5 * q + 1.0);
-    const double t2 = t * t;
-    return t2 * t2 * (2.0 * q + 1.0);
+    return wendland_shape(q);
   }
   /// df/dq.
   [[nodiscard]] double shape_derivative(double q) const {
     if (q >= 2.0) return 0.0;
-    if (kind_ == geometry::KernelKind::cubic_spline) {
-      if (q < 1.0) return -3.0 * q + 2.25 * q * q;
-      const double t = 2.0 - q;
-      return -0.75 * t * t;
+    if (kind_ == geometry::KernelKind::cubic_spline) return cubic_shape_derivative(q);
+    if (dim_ == 1) {
+      const double t = 1.0 - 0.5 * q;
+      return -3.0 * q * t * t;  // d/dq[(1-q/2)^3 (1.5q+1)]
     }
+    return wendland_shape_derivative(q);
+  }
+  // The shapes for 0 <= q < 2 (Wendland: its 2-D / 3-D form), branch-free: the pair passes
+  // evaluate them in vectorised batches, bit for bit as shape() and shape_derivative().
+  [[nodiscard]] static double cubic_shape(double q) {
+    const double t = 2.0 - q;
+    return q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * t * t * t;
+  }
+  [[nodiscard]] static double cubic_shape_derivative(double q) {
+    const double t = 2.0 - q;
+    return q < 1.0 ? -3.0 * q + 2.25 * q * q : -0.75 * t * t;
+  }
+  [[nodiscard]] static double wendland_shape(double q) {
+    const double t = 1.0 - 0.5 * q, t2 = t * t;
+    return t2 * t2 * (2.0 * q + 1.0);
+  }
+  [[nodiscard]] static double wendland_shape_derivative(double q) {
     const double t = 1.0 - 0.5 * q;
-    if (dim_ == 1) return -3.0 * q * t * t;  // d/dq[(1-q/2)^3 (1.5q+1)]
     return -5.0 * q * t * t * t;
   }
   [[nodiscard]] double value(double r, double h) const {

@@ -42,9 +42,7 @@ double model_shear_modulus(const Material& m) {
 
 }  // namespace
 
-/// Positive part of a symmetric tensor's spectral decomposition (for the artificial stress).
-/// 2-D: closed form (eigenvalues of the in-plane 2x2 block; the out-of-plane component does not
-/// enter the 2-D pair sums). 3-D: Eigen's direct (analytic) 3x3 solver.
+// See solver/detail/positive_part.hpp.
 Mat3 positive_part(const Mat3& s, int dim) {
   Mat3 out = Mat3::Zero();
   if (dim == 2) {

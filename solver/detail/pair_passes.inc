@@ -62,8 +62,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
   };
   // The kernel factors of a run of candidates j (partners of `me`), branch-free so that the
   // loop vectorises (the AVX2 build evaluates four candidates per instruction): f and h_ij for
-  // those inside the support, f = 0 marking the rest. The same operations as pair_kernel, so
-  // the factors are the same to the bit.
+  // those inside the support, f = 0 marking the rest. The same operations as pair_kernel (the
+  // kernel's branch-free shapes), so the factors are the same to the bit.
   auto kernel_batch_of = [=](auto wendland_tag, const Record& me, const std::uint32_t* cand, std::uint32_t m,
                              double* bf, double* bh, double* bfn) {
     constexpr bool wendland = decltype(wendland_tag)::value;
@@ -82,16 +82,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
       const double inv_h = r * inv_hr, q = r * inv_h;
       double hpow = inv_h;
       for (int d = 0; d < D; ++d) hpow *= inv_h;
-      double dshape, shape;
-      if constexpr (wendland) {
-        const double u = 1.0 - 0.5 * q, u2 = u * u;
-        dshape = -5.0 * q * u * u * u;  // as Kernel::shape_derivative, to the bit
-        shape = u2 * u2 * (2.0 * q + 1.0);
-      } else {
-        const double u = 2.0 - q;
-        dshape = q < 1.0 ? -3.0 * q + 2.25 * q * q : -0.75 * u * u;
-        shape = q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * u * u * u;
-      }
+      const double dshape = wendland ? Kernel::wendland_shape_derivative(q) : Kernel::cubic_shape_derivative(q);
+      const double shape = wendland ? Kernel::wendland_shape(q) : Kernel::cubic_shape(q);
       const double w = shape * inv_q0, w2 = w * w;
       bf[t] = inside ? sigma * hpow * dshape * (hij * inv_hr) : 0.0;
       bh[t] = hij;

@@ -655,20 +655,26 @@ TEST_CASE("restart from a checkpoint equals the uninterrupted run bit for bit", 
 }
 
 TEST_CASE("one and two threads give the same run bit for bit", "[verification][threads]") {
-  auto c = sphere_on_plate(Dimension::planar, 0.25e-3, 4e-3, 3000.0, 2e-3, 12e-3, 0.4e-6);
-  const auto layout = geometry::generate_layout(c);
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    Simulation s(c, layout);
-    run_to(s, c.end_time_s);
-    return s.snapshot();
-  };
-  const auto one = run(1);
-  const auto two = run(2);
-  omp_set_num_threads(2);
-  REQUIRE(one.position == two.position);
-  REQUIRE(one.velocity == two.velocity);
-  REQUIRE(one.pressure == two.pressure);
+  // Both kernels: each has its own branch of the gradient pass's batched kernel factors, which
+  // must round as the scalar evaluation of the block-boundary pairs does.
+  for (const auto kernel : {geometry::KernelKind::wendland_c2, geometry::KernelKind::cubic_spline}) {
+    auto c = sphere_on_plate(Dimension::planar, 0.25e-3, 4e-3, 3000.0, 2e-3, 12e-3, 0.4e-6);
+    c.solver.kernel = kernel;
+    const auto layout = geometry::generate_layout(c);
+    auto run = [&](int threads) {
+      omp_set_num_threads(threads);
+      Simulation s(c, layout);
+      run_to(s, c.end_time_s);
+      return s.snapshot();
+    };
+    const auto one = run(1);
+    const auto two = run(2);
+    omp_set_num_threads(2);
+    INFO("kernel " << geometry::to_string(kernel));
+    REQUIRE(one.position == two.position);
+    REQUIRE(one.velocity == two.velocity);
+    REQUIRE(one.pressure == two.pressure);
+  }
 }
 
 TEST_CASE("the AVX2 + FMA pair passes agree with the baseline ones to round-off", "[verification][threads]") {
