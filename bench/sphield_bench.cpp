@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   app.add_flag("--full", full, "run each case to 5 us instead");
   app.add_option("--materials", materials, "materials folder");
-  app.add_option("--case", only, "a, b or c (default: all)");
+  app.add_option("--case", only, "a, b or c (default: all)")->check(CLI::IsMember({"a", "b", "c"}));
   app.add_option("--threads", thread_counts, "thread counts to measure (default: 1 2)");
   app.add_flag("--checksum", checksum,
                "also print a hash of the final positions and velocities (a speed change that must not alter the "
