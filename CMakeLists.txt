@@ -38,7 +38,7 @@ if(SPHIELD_BUILD_TESTS)
 endif()
 
 # Version and git revision, for --version and the provenance in summary.json, post.json,
-# study.json and the reports (geometry/build_info.hpp). The revision is the source tree's at
+# study.json and the reports (core/build_info.hpp). The revision is the source tree's at
 # configure time; "unknown" when the sources are not a git checkout of their own (a tarball,
 # also one unpacked inside some other repository) or git is missing.
 set(SPHIELD_GIT_REVISION "")
@@ -59,7 +59,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # Developer convenience: components to leave out of this build tree (e.g. "reports;studies").
 set(SPHIELD_SKIP "" CACHE STRING "Components not to build (development only)")
-foreach(component geometry solver postproc studies reports)
+foreach(component core geometry solver postproc studies reports)
   if(NOT component IN_LIST SPHIELD_SKIP)
     add_subdirectory(${component})
   endif()

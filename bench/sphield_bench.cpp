@@ -8,14 +8,13 @@
 // --repeat N measures N times, alternating the thread counts, and prints the best of each.
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <vector>
 #include <string>
-
-#include <CLI/CLI.hpp>
+#include <vector>
 
 #include "geometry/layout.hpp"
 #include "solver/simulation.hpp"
@@ -24,21 +23,21 @@ using namespace sphield;
 
 namespace {
 
-geometry::Case bench_case(geometry::Dimension dim, double spacing, const std::string& materials) {
-  geometry::Case c;
+core::Case bench_case(core::Dimension dim, double spacing, const std::string& materials) {
+  core::Case c;
   c.name = "bench";
   c.dimension = dim;
   c.spacing_m = spacing;
   c.end_time_s = 5e-6;
-  c.lattice = dim == geometry::Dimension::three_d ? geometry::Lattice::cubic : geometry::Lattice::square;
-  c.symmetry = dim == geometry::Dimension::three_d ? geometry::Symmetry::quarter : geometry::Symmetry::none;
+  c.lattice = dim == core::Dimension::three_d ? core::Lattice::cubic : core::Lattice::square;
+  c.symmetry = dim == core::Dimension::three_d ? core::Symmetry::quarter : core::Symmetry::none;
   c.materials_dir = materials;
   c.projectile.material = "Al6061-T6";
-  c.projectile.shape = geometry::ProjectileShape::sphere;
+  c.projectile.shape = core::ProjectileShape::sphere;
   c.projectile.diameter_m = 10e-3;
   c.projectile.velocity_m_s = 3000;
   c.projectile.standoff_m = spacing;
-  geometry::Layer plate;
+  core::Layer plate;
   plate.name = "plate";
   plate.material = "Al6061-T6";
   plate.thickness_m = 2e-3;
@@ -61,7 +60,8 @@ int main(int argc, char** argv) {
   int repeat = 1;
   app.add_option("--steps", steps, "steps per measurement (default 100)");
   app.add_option("--repeat", repeat,
-                 "measure each thread count this many times, alternating, and print the best (a shared machine's "
+                 "measure each thread count this many times, alternating, and print the best (a "
+                 "shared machine's "
                  "figures vary from run to run; default 1)")
       ->check(CLI::Range(1, 100));
   app.add_flag("--full", full, "run each case to 5 us instead");
@@ -69,20 +69,26 @@ int main(int argc, char** argv) {
   app.add_option("--case", only, "a, b or c (default: all)")->check(CLI::IsMember({"a", "b", "c"}));
   app.add_option("--threads", thread_counts, "thread counts to measure (default: 1 2)");
   app.add_flag("--checksum", checksum,
-               "also print a hash of the final positions and velocities (a speed change that must not alter the "
+               "also print a hash of the final positions and velocities (a speed change that must "
+               "not alter the "
                "arithmetic leaves it unchanged)");
   CLI11_PARSE(app, argc, argv);
-  struct Spec { const char* name; geometry::Dimension dim; double spacing; };
-  const Spec specs[] = {{"a: planar 0.1 mm", geometry::Dimension::planar, 1e-4},
-                        {"b: 3d quarter 0.4 mm", geometry::Dimension::three_d, 4e-4},
-                        {"c: axisymmetric 0.1 mm", geometry::Dimension::axisymmetric, 1e-4}};
+  struct Spec {
+    const char* name;
+    core::Dimension dim;
+    double spacing;
+  };
+  const Spec specs[] = {{"a: planar 0.1 mm", core::Dimension::planar, 1e-4},
+                        {"b: 3d quarter 0.4 mm", core::Dimension::three_d, 4e-4},
+                        {"c: axisymmetric 0.1 mm", core::Dimension::axisymmetric, 1e-4}};
   // p-steps/s is wall-clock throughput; per CPU-s divides by the process CPU time instead (the
   // figure to compare on a loaded machine; equal to wall-clock for one thread on an idle one).
-  std::printf("pair passes: %s\n", solver::Simulation::fma_passes_available()
-                                       ? "AVX2 + FMA build (SPHIELD_ISA=baseline for the baseline x86-64 one)"
-                                       : "baseline x86-64 build");
-  std::printf("%-24s %9s %8s %7s %8s %7s %14s %14s\n", "case", "particles", "nbrs", "steps", "rebuilds", "threads", "p-steps/s",
-              "per CPU-s");
+  std::printf("pair passes: %s\n",
+              solver::Simulation::fma_passes_available()
+                  ? "AVX2 + FMA build (SPHIELD_ISA=baseline for the baseline x86-64 one)"
+                  : "baseline x86-64 build");
+  std::printf("%-24s %9s %8s %7s %8s %7s %14s %14s\n", "case", "particles", "nbrs", "steps",
+              "rebuilds", "threads", "p-steps/s", "per CPU-s");
   for (const auto& s : specs) {
     if (!only.empty() && only[0] != s.name[0]) continue;
     const auto c = bench_case(s.dim, s.spacing, materials);
@@ -103,8 +109,12 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
         std::uint64_t n = 0;
-        while (full ? sim.time() < c.end_time_s : n < static_cast<std::uint64_t>(steps)) { sim.step(); ++n; }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        while (full ? sim.time() < c.end_time_s : n < static_cast<std::uint64_t>(steps)) {
+          sim.step();
+          ++n;
+        }
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
         Measurement m;
         m.steps = n;
@@ -124,22 +134,28 @@ int main(int argc, char** argv) {
             hash = (hash ^ bits) * 1099511628211ULL;
           };
           for (std::size_t i = 0; i < snap.size(); ++i)
-            for (int d = 0; d < 3; ++d) { mix(snap.position[i][static_cast<std::size_t>(d)]); mix(snap.velocity[i][static_cast<std::size_t>(d)]); }
-          std::printf("%-24s checksum %016llx (%d threads, t = %.6e s)\n", s.name, static_cast<unsigned long long>(hash),
-                      threads, sim.time());
+            for (int d = 0; d < 3; ++d) {
+              mix(snap.position[i][static_cast<std::size_t>(d)]);
+              mix(snap.velocity[i][static_cast<std::size_t>(d)]);
+            }
+          std::printf("%-24s checksum %016llx (%d threads, t = %.6e s)\n", s.name,
+                      static_cast<unsigned long long>(hash), threads, sim.time());
         }
       }
     }
-    // The best of the repeats per thread count (by wall-clock rate); the speed-up is best over best.
+    // The best of the repeats per thread count (by wall-clock rate); the speed-up is best over
+    // best.
     double rate1 = 0;
     for (std::size_t t = 0; t < thread_counts.size(); ++t) {
       const auto& m = best[t];
       if (thread_counts[t] == 1) rate1 = m.rate;
       char speedup[32] = "";
-      if (thread_counts[t] > 1 && rate1 > 0) std::snprintf(speedup, sizeof speedup, " (x%.2f)", m.rate / rate1);
-      std::printf("%-24s %9zu %8.1f %7llu %8llu %7d %14.3e %14.3e%s\n", s.name, m.particles, m.neighbours,
-                  static_cast<unsigned long long>(m.steps), static_cast<unsigned long long>(m.rebuilds), thread_counts[t],
-                  m.rate, m.rate_cpu, speedup);
+      if (thread_counts[t] > 1 && rate1 > 0)
+        std::snprintf(speedup, sizeof speedup, " (x%.2f)", m.rate / rate1);
+      std::printf("%-24s %9zu %8.1f %7llu %8llu %7d %14.3e %14.3e%s\n", s.name, m.particles,
+                  m.neighbours, static_cast<unsigned long long>(m.steps),
+                  static_cast<unsigned long long>(m.rebuilds), thread_counts[t], m.rate, m.rate_cpu,
+                  speedup);
     }
   }
   return 0;

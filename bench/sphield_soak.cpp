@@ -1,10 +1,11 @@
 // sphield-soak: mutated case files through sphield-layout and sphield-solve, counting what a
 // hostile user or a broken script would see (bench/README.md, "Soak").
 //
-// Each run takes a seed case, applies 1 to 4 random mutations (1 in 60 % of runs) to its text (values replaced by
-// hostile ones, numbers scaled, units swapped, keys misspelt, lines deleted, duplicated or moved,
-// tables renamed, layers added or removed, deep nesting, junk bytes, truncation), writes it and
-// runs the binary in a child process with a time-out and a memory cap. The contract checked:
+// Each run takes a seed case, applies 1 to 4 random mutations (1 in 60 % of runs) to its text
+// (values replaced by hostile ones, numbers scaled, units swapped, keys misspelt, lines deleted,
+// duplicated or moved, tables renamed, layers added or removed, deep nesting, junk bytes,
+// truncation), writes it and runs the binary in a child process with a time-out and a memory cap.
+// The contract checked:
 //   exit 0                      accepted (the mutation was harmless or in range)
 //   exit 2 (bad input), 1 (I/O), 3 (a solve that went unstable)
 //                               stderr holds exactly one line starting "error:" (solve's exit 3:
@@ -17,12 +18,14 @@
 // Runs are numbered and each one's random stream is seeded by (--seed, run number), so a run
 // reproduces whatever --jobs is.
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -37,9 +40,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 namespace fs = std::filesystem;
 
@@ -73,29 +73,84 @@ std::string join_lines(const std::vector<std::string>& lines) {
 
 // ---- mutations -------------------------------------------------------------------------------
 
-const std::vector<std::string> hostile_values = {
-    "\"0 mm\"", "\"-1 mm\"", "\"1e-300 mm\"", "\"1e300 mm\"", "\"nan mm\"", "\"inf mm\"",
-    "\"-inf km/s\"", "\"1 km/s\"", "\"6.5 km/s\"", "\"100 km/s\"", "\"1 ms\"", "\"1e-30 s\"",
-    "\"\"", "\"mm\"", "\"1\"", "\"1 furlong\"", "\"2.5 mm mm\"", "\"1e999 mm\"", "1", "-1", "0",
-    "1e308", "nan", "inf", "-0.0", "true", "false", "\"3d\"", "\"planar\"", "\"axisymmetric\"",
-    "\"quarter\"", "\"half\"", "\"hexagonal\"", "\"close_packed\"", "\"cylinder\"", "\"mesh\"",
-    "\"Al7075-T6\"", "\"CFRP-AS4-3501-6\"", "\"Cu-OFHC\"", "\"nonexistent\"",
-    "\"../../etc/passwd\"", "\"/etc/passwd\"", "[1, 2]", "[]", "{ a = 1 }", "{}", "\"\\u00e9\"",
-    "\"\\u0000\"", "9223372036854775807", "-9223372036854775808", "1979-05-27T07:32:00Z",
-    "'literal'", "\"\"\"multi\nline\"\"\"", "\"0.01 mm\"", "\"5 mm\"", "\"500 us\"", "\"89 deg\"",
-    "\"90 deg\"", "\"-45 deg\"", "\"3 rad\"", "\"0 K\"", "\"1e9 K\"", "\"1 Pa\"", "\"1 kg\""};
-const std::vector<std::string> units = {"mm", "m", "um", "nm", "km", "km/s", "m/s", "s", "us",
-                                        "ns", "kg", "g", "deg", "rad", "K", "Pa", "GPa", "",
-                                        "furlong", "MM", "mm/s", "1/s"};
-const std::vector<std::string> headers = {"[case]", "[projectile]", "[[layer]]", "[layer]",
-                                          "[solver]", "[output]", "[[case]]", "[bogus]",
-                                          "[layer.sub]", "[[projectile]]", "[", "[[layer]"};
+const std::vector<std::string> hostile_values = {"\"0 mm\"",
+                                                 "\"-1 mm\"",
+                                                 "\"1e-300 mm\"",
+                                                 "\"1e300 mm\"",
+                                                 "\"nan mm\"",
+                                                 "\"inf mm\"",
+                                                 "\"-inf km/s\"",
+                                                 "\"1 km/s\"",
+                                                 "\"6.5 km/s\"",
+                                                 "\"100 km/s\"",
+                                                 "\"1 ms\"",
+                                                 "\"1e-30 s\"",
+                                                 "\"\"",
+                                                 "\"mm\"",
+                                                 "\"1\"",
+                                                 "\"1 furlong\"",
+                                                 "\"2.5 mm mm\"",
+                                                 "\"1e999 mm\"",
+                                                 "1",
+                                                 "-1",
+                                                 "0",
+                                                 "1e308",
+                                                 "nan",
+                                                 "inf",
+                                                 "-0.0",
+                                                 "true",
+                                                 "false",
+                                                 "\"3d\"",
+                                                 "\"planar\"",
+                                                 "\"axisymmetric\"",
+                                                 "\"quarter\"",
+                                                 "\"half\"",
+                                                 "\"hexagonal\"",
+                                                 "\"close_packed\"",
+                                                 "\"cylinder\"",
+                                                 "\"mesh\"",
+                                                 "\"Al7075-T6\"",
+                                                 "\"CFRP-AS4-3501-6\"",
+                                                 "\"Cu-OFHC\"",
+                                                 "\"nonexistent\"",
+                                                 "\"../../etc/passwd\"",
+                                                 "\"/etc/passwd\"",
+                                                 "[1, 2]",
+                                                 "[]",
+                                                 "{ a = 1 }",
+                                                 "{}",
+                                                 "\"\\u00e9\"",
+                                                 "\"\\u0000\"",
+                                                 "9223372036854775807",
+                                                 "-9223372036854775808",
+                                                 "1979-05-27T07:32:00Z",
+                                                 "'literal'",
+                                                 "\"\"\"multi\nline\"\"\"",
+                                                 "\"0.01 mm\"",
+                                                 "\"5 mm\"",
+                                                 "\"500 us\"",
+                                                 "\"89 deg\"",
+                                                 "\"90 deg\"",
+                                                 "\"-45 deg\"",
+                                                 "\"3 rad\"",
+                                                 "\"0 K\"",
+                                                 "\"1e9 K\"",
+                                                 "\"1 Pa\"",
+                                                 "\"1 kg\""};
+const std::vector<std::string> units = {"mm",  "m",  "um",      "nm", "km",   "km/s", "m/s", "s",
+                                        "us",  "ns", "kg",      "g",  "deg",  "rad",  "K",   "Pa",
+                                        "GPa", "",   "furlong", "MM", "mm/s", "1/s"};
+const std::vector<std::string> headers = {"[case]",      "[projectile]",   "[[layer]]", "[layer]",
+                                          "[solver]",    "[output]",       "[[case]]",  "[bogus]",
+                                          "[layer.sub]", "[[projectile]]", "[",         "[[layer]"};
 
 struct Mutator {
   std::mt19937_64 rng;
   std::vector<std::string> applied;
 
-  std::size_t pick(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); }
+  std::size_t pick(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  }
   bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; }
 
   static bool is_assignment(const std::string& l) {
@@ -123,11 +178,23 @@ struct Mutator {
     std::getline(in, unit);
     std::string number;
     switch (pick(5)) {
-      case 0: number = fmt::format("{:g}", value * std::pow(10.0, static_cast<int>(pick(13)) - 6)); break;
-      case 1: number = fmt::format("{:g}", -value); break;
-      case 2: number = "0"; break;
-      case 3: number = fmt::format("{:g}", value * (0.5 + std::uniform_real_distribution<double>(0, 2)(rng))); break;
-      default: number = fmt::format("{:g}", value); unit = " " + units[pick(units.size())]; break;
+      case 0:
+        number = fmt::format("{:g}", value * std::pow(10.0, static_cast<int>(pick(13)) - 6));
+        break;
+      case 1:
+        number = fmt::format("{:g}", -value);
+        break;
+      case 2:
+        number = "0";
+        break;
+      case 3:
+        number =
+            fmt::format("{:g}", value * (0.5 + std::uniform_real_distribution<double>(0, 2)(rng)));
+        break;
+      default:
+        number = fmt::format("{:g}", value);
+        unit = " " + units[pick(units.size())];
+        break;
     }
     line = line.substr(0, q1 + 1) + number + unit + line.substr(q2);
     applied.push_back("quantity:" + number + unit);
@@ -137,7 +204,9 @@ struct Mutator {
   void mutate(std::vector<std::string>& lines) {
     const auto assign = assignments(lines);
     switch (pick(14)) {
-      case 0: case 1: case 2: {  // replace a value by a hostile one
+      case 0:
+      case 1:
+      case 2: {  // replace a value by a hostile one
         if (assign.empty()) break;
         auto& l = lines[assign[pick(assign.size())]];
         const std::string v = hostile_values[pick(hostile_values.size())];
@@ -145,7 +214,9 @@ struct Mutator {
         applied.push_back("value:" + v);
         break;
       }
-      case 3: case 4: case 5: {  // change a quantity's number or unit
+      case 3:
+      case 4:
+      case 5: {  // change a quantity's number or unit
         if (assign.empty()) break;
         for (int tries = 0; tries < 8; ++tries)
           if (mutate_quantity(lines[assign[pick(assign.size())]])) break;
@@ -179,8 +250,10 @@ struct Mutator {
         for (std::size_t i = 0; i < lines.size(); ++i)
           if (!lines[i].empty() && lines[i][0] == '[') h.push_back(i);
         const std::string nh = headers[pick(headers.size())];
-        if (!h.empty() && chance(0.7)) lines[h[pick(h.size())]] = nh;
-        else lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), nh);
+        if (!h.empty() && chance(0.7))
+          lines[h[pick(h.size())]] = nh;
+        else
+          lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), nh);
         applied.push_back("header:" + nh);
         break;
       }
@@ -192,7 +265,8 @@ struct Mutator {
         const auto s = starts[pick(starts.size())];
         auto e = s + 1;
         while (e < lines.size() && (lines[e].empty() || lines[e][0] != '[')) ++e;
-        std::vector<std::string> block(lines.begin() + static_cast<long>(s), lines.begin() + static_cast<long>(e));
+        std::vector<std::string> block(lines.begin() + static_cast<long>(s),
+                                       lines.begin() + static_cast<long>(e));
         if (chance(0.5)) {
           lines.erase(lines.begin() + static_cast<long>(s), lines.begin() + static_cast<long>(e));
           applied.push_back("drop-layer");
@@ -272,7 +346,8 @@ Outcome run_child(const std::vector<std::string>& argv, const fs::path& dir, dou
   for (;;) {
     const pid_t r = waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (t > timeout_s) {
       kill(-pid, SIGKILL);
       kill(pid, SIGKILL);
@@ -317,8 +392,9 @@ struct Tally {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sphield-soak: mutated case files through sphield-layout and sphield-solve; counts "
-               "signals, time-outs and messages that break the one-line-error contract"};
+  CLI::App app{
+      "sphield-soak: mutated case files through sphield-layout and sphield-solve; counts "
+      "signals, time-outs and messages that break the one-line-error contract"};
   std::string bin_dir, out_dir;
   std::vector<std::string> seed_files;
   long layout_runs = 10000, solve_runs = 2000;
@@ -329,20 +405,28 @@ int main(int argc, char** argv) {
   long long max_particles = 200000;
   app.add_option("--bin", bin_dir, "folder with sphield-layout and sphield-solve")->required();
   app.add_option("--seeds", seed_files, "seed case files (TOML) to mutate")->required();
-  app.add_option("-o,--output", out_dir, "work folder (defects are kept under OUT/defects/)")->required();
-  app.add_option("--layout-runs", layout_runs, "mutated cases through sphield-layout (default 10000)")
+  app.add_option("-o,--output", out_dir, "work folder (defects are kept under OUT/defects/)")
+      ->required();
+  app.add_option("--layout-runs", layout_runs,
+                 "mutated cases through sphield-layout (default 10000)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--solve-runs", solve_runs,
                  "mutated cases through sphield-solve --max-steps 5 (default 2000)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--jobs", jobs, "parallel children, one thread each (default 2)")->check(CLI::Range(1, 64));
+  app.add_option("--jobs", jobs, "parallel children, one thread each (default 2)")
+      ->check(CLI::Range(1, 64));
   app.add_option("--seed", seed, "random seed (default 1)");
-  app.add_option("--layout-timeout", layout_timeout, "seconds (default 60)")->check(CLI::PositiveNumber);
-  app.add_option("--solve-timeout", solve_timeout, "seconds (default 120)")->check(CLI::PositiveNumber);
-  app.add_option("--memory", memory_gib, "address-space cap per child, GiB (default 4)")->check(CLI::PositiveNumber);
-  app.add_option("--max-particles", max_particles,
-                 "case.max_particles given to both binaries with --set (default 200000): a legal but large "
-                 "case is refused at once instead of running into the time-out; 0 keeps the case's own limit")
+  app.add_option("--layout-timeout", layout_timeout, "seconds (default 60)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--solve-timeout", solve_timeout, "seconds (default 120)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--memory", memory_gib, "address-space cap per child, GiB (default 4)")
+      ->check(CLI::PositiveNumber);
+  app.add_option(
+         "--max-particles", max_particles,
+         "case.max_particles given to both binaries with --set (default 200000): a legal but large "
+         "case is refused at once instead of running into the time-out; 0 keeps the case's own "
+         "limit")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
@@ -381,7 +465,8 @@ int main(int argc, char** argv) {
     // A case reads its materials from SPHIELD_MATERIALS and meshes relative to itself: the
     // mutated case sits in its own folder, the seed's name kept for the messages.
     write_text(dir / "case.toml", join_lines(lines));
-    std::vector<std::string> layout_cmd = {(bin / "sphield-layout").string(), "case.toml", "-o", "layout.h5", "--quiet"};
+    std::vector<std::string> layout_cmd = {(bin / "sphield-layout").string(), "case.toml", "-o",
+                                           "layout.h5", "--quiet"};
     std::vector<std::string> limit;
     if (max_particles > 0) limit = {"--set", fmt::format("case.max_particles={}", max_particles)};
     layout_cmd.insert(layout_cmd.end(), limit.begin(), limit.end());
@@ -401,22 +486,31 @@ int main(int argc, char** argv) {
       defect = judge(o, false);
       if (defect.empty() && o.exit_code == 0) {
         step = "solve";
-        std::vector<std::string> solve_cmd = {(bin / "sphield-solve").string(), "case.toml", "--layout", "layout.h5",
-                                              "-o", "run", "--max-steps", "5", "--threads", "1", "--quiet",
+        std::vector<std::string> solve_cmd = {(bin / "sphield-solve").string(),
+                                              "case.toml",
+                                              "--layout",
+                                              "layout.h5",
+                                              "-o",
+                                              "run",
+                                              "--max-steps",
+                                              "5",
+                                              "--threads",
+                                              "1",
+                                              "--quiet",
                                               "--no-vtk"};
         solve_cmd.insert(solve_cmd.end(), limit.begin(), limit.end());
         o = run_child(solve_cmd, dir, solve_timeout, memory);
         defect = judge(o, true);
       }
     }
-    const std::string key = defect.empty()
-        ? fmt::format("{} exit {}", step, o.exit_code)
-        : fmt::format("{} DEFECT: {}", step, defect);
+    const std::string key = defect.empty() ? fmt::format("{} exit {}", step, o.exit_code)
+                                           : fmt::format("{} DEFECT: {}", step, defect);
     if (!defect.empty()) {
       const fs::path keep = out / "defects" / std::to_string(i);
       fs::create_directories(keep);
       for (const char* f : {"case.toml", "seed.toml", "stderr.txt"})
-        if (fs::exists(dir / f)) fs::copy_file(dir / f, keep / f, fs::copy_options::overwrite_existing);
+        if (fs::exists(dir / f))
+          fs::copy_file(dir / f, keep / f, fs::copy_options::overwrite_existing);
       std::string applied;
       for (const auto& a : m.applied) applied += a + "\n";
       write_text(keep / "what.txt", fmt::format("seed {}\nstep {}\ndefect {}\nmutations:\n{}",
@@ -429,9 +523,11 @@ int main(int argc, char** argv) {
     if (!defect.empty()) ++tally.defects;
     ++tally.done;
     if (tally.done % 100 == 0 || tally.done == total) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr, "soak: %ld / %ld runs, %ld defects, %.0f s (ETA %.0f s)\n", tally.done,
-                   total, tally.defects, t, t / static_cast<double>(tally.done) * static_cast<double>(total - tally.done));
+                   total, tally.defects, t,
+                   t / static_cast<double>(tally.done) * static_cast<double>(total - tally.done));
     }
   };
 
@@ -442,9 +538,11 @@ int main(int argc, char** argv) {
     });
   for (auto& w : workers) w.join();
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::string json = "{\n  \"runs\": " + std::to_string(total) + ",\n  \"defects\": " +
-                     std::to_string(tally.defects) + fmt::format(",\n  \"wall_seconds\": {:.1f},\n  \"outcomes\": {{", wall);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::string json = "{\n  \"runs\": " + std::to_string(total) +
+                     ",\n  \"defects\": " + std::to_string(tally.defects) +
+                     fmt::format(",\n  \"wall_seconds\": {:.1f},\n  \"outcomes\": {{", wall);
   bool first = true;
   for (const auto& [k, n] : tally.by_outcome) {
     std::printf("%8ld  %s\n", n, k.c_str());

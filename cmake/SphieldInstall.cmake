@@ -11,7 +11,7 @@
 #   share/bash-completion/completions/     bash completion (generated from each --help)
 #
 # The binaries find share/sphield/materials relative to their own executable
-# (geometry/install_paths.hpp), so an installed tree works at any prefix. A build tree has the
+# (core/install_paths.hpp), so an installed tree works at any prefix. A build tree has the
 # same shape: <build>/share/sphield/materials is a link to the source tree's materials/, made
 # here at configure time, so that no source path is compiled into any binary.
 #

@@ -2,6 +2,8 @@
 // Conventions are documented in layout.hpp and geometry/README.md.
 #include "geometry/layout.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -10,13 +12,19 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
-#include "geometry/lattice.hpp"
+#include "core/input_error.hpp"
+#include "core/lattice.hpp"
+#include "core/material_density.hpp"
 #include "geometry/shapes.hpp"
 
 namespace sphield::geometry {
+using core::input_error_text;
+using core::InputError;
+using core::LatticeGrid;
+using core::Layer;
+using core::material_density;
+using core::Projectile;
+using core::ProjectileShape;
 
 namespace {
 
@@ -61,7 +69,8 @@ class CaseChecker {
     if (!(value > 0) || !std::isfinite(value)) fail(key, fmt::format("{:g}", value), "must be > 0");
   }
   void non_negative(const std::string& key, double value) const {
-    if (!(value >= 0) || !std::isfinite(value)) fail(key, fmt::format("{:g}", value), "must be >= 0");
+    if (!(value >= 0) || !std::isfinite(value))
+      fail(key, fmt::format("{:g}", value), "must be >= 0");
   }
 
  private:
@@ -123,8 +132,8 @@ double mesh_estimate(const Case& c, const Shape& mesh) {
   if (c.dimension != Dimension::three_d) {
     // 2-D: the section at v = 0 (axisymmetric: the same fill of the r >= 0 half).
     measure = mesh.exact_volume(Dimension::planar, Symmetry::none);
-    return estimated_body_particles(c, c.dimension == Dimension::axisymmetric ? 0.5 * u : u, 0.0,
-                                    w, std::min(1.0, measure / (u * w)));
+    return estimated_body_particles(c, c.dimension == Dimension::axisymmetric ? 0.5 * u : u, 0.0, w,
+                                    std::min(1.0, measure / (u * w)));
   }
   if (c.symmetry != Symmetry::none) u = hi[0];
   if (c.symmetry == Symmetry::quarter) v = hi[1];
@@ -151,9 +160,15 @@ ParticleSet generate_layout(const Case& c, LayoutReport* report) {
     b.name = "projectile";
     b.material = proj.material;
     switch (proj.shape) {
-      case ProjectileShape::sphere: b.shape = make_sphere(proj.diameter_m); break;
-      case ProjectileShape::cylinder: b.shape = make_cylinder(proj.diameter_m, proj.length_m); break;
-      case ProjectileShape::mesh: b.shape = make_mesh_shape(proj.mesh_file, proj.mesh_scale); break;
+      case ProjectileShape::sphere:
+        b.shape = make_sphere(proj.diameter_m);
+        break;
+      case ProjectileShape::cylinder:
+        b.shape = make_cylinder(proj.diameter_m, proj.length_m);
+        break;
+      case ProjectileShape::mesh:
+        b.shape = make_mesh_shape(proj.mesh_file, proj.mesh_scale);
+        break;
     }
     // A sphere keeps a lattice aligned with the layers; a cylinder or mesh is tilted with
     // its axis along the velocity.
@@ -166,9 +181,10 @@ ParticleSet generate_layout(const Case& c, LayoutReport* report) {
                            : Vec3d{proj.velocity_m_s * sa, 0.0, proj.velocity_m_s * ca};
     const double across = b.shape->lateral_size() / spacing;
     if (across < warn_particles_across_projectile) {
-      rep.warnings.push_back(fmt::format("the projectile is only {:.1f} spacings across ({:g} m "
-                                         "at spacing {:g} m); refine the spacing",
-                                         across, b.shape->lateral_size(), spacing));
+      rep.warnings.push_back(
+          fmt::format("the projectile is only {:.1f} spacings across ({:g} m "
+                      "at spacing {:g} m); refine the spacing",
+                      across, b.shape->lateral_size(), spacing));
     }
     bodies.push_back(std::move(b));
   }
@@ -206,9 +222,10 @@ ParticleSet generate_layout(const Case& c, LayoutReport* report) {
                              l.name, rows, spacing, c.min_particles_through_thickness));
     }
     if (rows < warn_particles_through_thickness) {
-      rep.warnings.push_back(fmt::format("layer '{}' has {} particles through its thickness "
-                                         "({:g} m at spacing {:g} m); 4 or more are advised",
-                                         l.name, rows, l.thickness_m, spacing));
+      rep.warnings.push_back(
+          fmt::format("layer '{}' has {} particles through its thickness "
+                      "({:g} m at spacing {:g} m); 4 or more are advised",
+                      l.name, rows, l.thickness_m, spacing));
     }
   }
 
@@ -254,8 +271,9 @@ ParticleSet generate_layout(const Case& c, LayoutReport* report) {
     });
     if (positions.empty()) {
       check.fail(b.is_layer ? layer_key(id - 1, "thickness") : std::string("projectile.diameter"),
-                 "", fmt::format("body '{}' ({}) gets no particle at case.spacing = {:g} m",
-                                 b.name, shape.description(), spacing));
+                 "",
+                 fmt::format("body '{}' ({}) gets no particle at case.spacing = {:g} m", b.name,
+                             shape.description(), spacing));
     }
 
     BodyReport br;

@@ -4,10 +4,14 @@
 // cross-section, 2-D axisymmetric (r-z half plane, ring volumes) or 3-D with symmetry planes.
 #include <string>
 #include <vector>
-#include "geometry/case.hpp"
-#include "geometry/particle_set.hpp"
+
+#include "core/case.hpp"
+#include "core/particle_set.hpp"
 
 namespace sphield::geometry {
+
+using core::Case;
+using core::ParticleSet;
 
 struct BodyReport {
   std::string name;
@@ -18,10 +22,11 @@ struct BodyReport {
   double layout_volume_m3 = 0;  // sum of particle volumes
   int particles_through_thickness = 0;  // layers only
   // Added by the layout generator:
-  std::string shape;            // e.g. "sphere of diameter 0.015 m"
-  double density_kg_m3 = 0;     // material density (mass = density x volume per particle)
-  double lattice_volume_m3 = 0; // sum of the lattice's own particle volumes, before correction
-  double volume_correction = 1; // exact / lattice volume, applied uniformly to the body's particles
+  std::string shape;             // e.g. "sphere of diameter 0.015 m"
+  double density_kg_m3 = 0;      // material density (mass = density x volume per particle)
+  double lattice_volume_m3 = 0;  // sum of the lattice's own particle volumes, before correction
+  double volume_correction =
+      1;                        // exact / lattice volume, applied uniformly to the body's particles
   double stacking_pitch_m = 0;  // lattice pitch along the body's axis (adjusted to the thickness)
 };
 
@@ -54,9 +59,5 @@ struct LayoutReport {
 ///   Case::min_particles_through_thickness: InputError.
 /// Throws InputError (e.g. fewer than 2 particles through a layer, unreadable mesh).
 [[nodiscard]] ParticleSet generate_layout(const Case& c, LayoutReport* report = nullptr);
-
-/// [material].density of materials/<name>.toml in SI. Throws InputError if missing.
-[[nodiscard]] double material_density(const std::filesystem::path& materials_dir,
-                                      const std::string& name);
 
 }  // namespace sphield::geometry

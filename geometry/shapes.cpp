@@ -2,14 +2,6 @@
 // translation unit of the geometry library that includes CGAL.
 #include "geometry/shapes.hpp"
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <limits>
-#include <numbers>
-#include <optional>
-#include <vector>
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -19,9 +11,19 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <fmt/format.h>
 
-#include "geometry/input_error.hpp"
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "core/input_error.hpp"
 
 namespace sphield::geometry {
+using core::input_error_text;
+using core::InputError;
 
 namespace {
 
@@ -31,9 +33,12 @@ constexpr double pi = std::numbers::pi;
 double symmetry_fraction(Dimension dimension, Symmetry symmetry) {
   if (dimension != Dimension::three_d) return 1.0;
   switch (symmetry) {
-    case Symmetry::none: return 1.0;
-    case Symmetry::half: return 0.5;
-    case Symmetry::quarter: return 0.25;
+    case Symmetry::none:
+      return 1.0;
+    case Symmetry::half:
+      return 0.5;
+    case Symmetry::quarter:
+      return 0.25;
   }
   return 1.0;
 }
@@ -61,7 +66,8 @@ class PlateShape final : public Shape {
   }
   double lateral_size() const override { return 2.0 * radius_; }
   std::string description() const override {
-    return fmt::format("plate (disc) of diameter {:g} m, thickness {:g} m", 2 * radius_, thickness_);
+    return fmt::format("plate (disc) of diameter {:g} m, thickness {:g} m", 2 * radius_,
+                       thickness_);
   }
 
  private:
@@ -189,8 +195,10 @@ class MeshShape final : public Shape {
     if (!CGAL::is_closed(mesh_)) {
       std::size_t border = 0;
       for (auto h : mesh_.halfedges()) border += mesh_.is_border(h) ? 1 : 0;
-      throw fail(fmt::format("mesh is not closed ({} border edges); a projectile mesh must be a "
-                             "closed surface", border));
+      throw fail(
+          fmt::format("mesh is not closed ({} border edges); a projectile mesh must be a "
+                      "closed surface",
+                      border));
     }
     // Scale to metres, then centre the bounding box on the local origin.
     Vec3d lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
@@ -206,8 +214,8 @@ class MeshShape final : public Shape {
     const Vec3d centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     for (auto v : mesh_.vertices()) {
       const Point& p = mesh_.point(v);
-      mesh_.point(v) = Point(scale * p.x() - centre[0], scale * p.y() - centre[1],
-                             scale * p.z() - centre[2]);
+      mesh_.point(v) =
+          Point(scale * p.x() - centre[0], scale * p.y() - centre[1], scale * p.z() - centre[2]);
     }
     for (std::size_t a = 0; a < 3; ++a) {
       upper_[a] = hi[a] - centre[a];
@@ -301,7 +309,9 @@ class MeshShape final : public Shape {
 std::unique_ptr<Shape> make_plate(double diameter, double thickness) {
   return std::make_unique<PlateShape>(diameter, thickness);
 }
-std::unique_ptr<Shape> make_sphere(double diameter) { return std::make_unique<SphereShape>(diameter); }
+std::unique_ptr<Shape> make_sphere(double diameter) {
+  return std::make_unique<SphereShape>(diameter);
+}
 std::unique_ptr<Shape> make_cylinder(double diameter, double length) {
   return std::make_unique<CylinderShape>(diameter, length);
 }

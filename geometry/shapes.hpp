@@ -19,10 +19,15 @@
 #include <filesystem>
 #include <memory>
 #include <string>
-#include "geometry/case.hpp"
-#include "geometry/particle_set.hpp"
+
+#include "core/case.hpp"
+#include "core/particle_set.hpp"
 
 namespace sphield::geometry {
+
+using core::Dimension;
+using core::Symmetry;
+using core::Vec3d;
 
 class Shape {
  public:

@@ -5,12 +5,6 @@
 // material names by id.
 #include "geometry/vtu_writer.hpp"
 
-#include <cstdio>
-#include <fstream>
-#include <stdexcept>
-#include <string>
-#include <system_error>
-
 #include <fmt/format.h>
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
@@ -26,9 +20,17 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
-#include "geometry/atomic_file.hpp"
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+#include "core/atomic_file.hpp"
 
 namespace sphield::geometry {
+using core::IoError;
+using core::write_file_atomically;
 
 namespace {
 
@@ -62,12 +64,23 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -110,7 +123,8 @@ void write_vtu(const std::filesystem::path& file, const ParticleSet& p) {
     v->SetName("velocity");
     v->SetNumberOfComponents(3);
     v->SetNumberOfTuples(count);
-    for (std::size_t i = 0; i < n; ++i) v->SetTuple(static_cast<vtkIdType>(i), p.velocity[i].data());
+    for (std::size_t i = 0; i < n; ++i)
+      v->SetTuple(static_cast<vtkIdType>(i), p.velocity[i].data());
     data->AddArray(v);
     data->SetActiveVectors("velocity");
   }

@@ -1,13 +1,16 @@
 #pragma once
 // VTK XML unstructured grid (.vtu) of particles (vertex cells) with every field as a point array,
 // and the .pvd collection that makes a time series open in ParaView with one click.
-// Both are written atomically (geometry/atomic_file.hpp): IoError on failure, earlier file kept.
+// Both are written atomically (core/atomic_file.hpp): IoError on failure, earlier file kept.
 #include <filesystem>
 #include <utility>
 #include <vector>
-#include "geometry/particle_set.hpp"
+
+#include "core/particle_set.hpp"
 
 namespace sphield::geometry {
+
+using core::ParticleSet;
 
 /// Every base field, scalar and tensor of the set becomes a point array (binary, compressed).
 void write_vtu(const std::filesystem::path& file, const ParticleSet& particles);

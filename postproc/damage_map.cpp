@@ -1,9 +1,11 @@
 // Damage-area map of a layer by lateral position.
 #include "postproc/damage_map.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
+
 #include "postproc/particle_state.hpp"
 
 namespace sphield::postproc {
@@ -27,7 +29,8 @@ std::vector<DamageBin> damage_map(const ParticleSet& ps, const ShieldFrame& fram
   std::vector<double> failed_mass(count, 0), damaged_mass(count, 0), damage_mass(count, 0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.body[i] != layer.body) continue;
-    const double x = signed_lateral ? ps.position[i][0] : lateral_distance(ps.dimension, ps.position[i]);
+    const double x =
+        signed_lateral ? ps.position[i][0] : lateral_distance(ps.dimension, ps.position[i]);
     if (x < lo || x > hi) continue;
     const auto b = std::min(count - 1, static_cast<std::size_t>((x - lo) / width));
     const double m = ps.mass[i];

@@ -4,10 +4,12 @@
 // half_width in axisymmetric and 3-D runs — in bins of a given width (default: one spacing).
 // Per bin (mass-weighted, ring masses in axisymmetric runs): the failed fraction (failed flag),
 // the damaged fraction (broken: failed flag or damage >= threshold), the mean and the maximum
-// damage (particle_state.hpp). Particles outside the range (fragments thrown sideways) are left out.
+// damage (particle_state.hpp). Particles outside the range (fragments thrown sideways) are left
+// out.
 #include <cstddef>
 #include <string>
 #include <vector>
+
 #include "postproc/shield_frame.hpp"
 
 namespace sphield::postproc {
@@ -24,9 +26,9 @@ struct DamageBin {
 };
 
 /// bin_width_m <= 0 means one spacing.
-[[nodiscard]] std::vector<DamageBin> damage_map(const ParticleSet& particles, const ShieldFrame& frame,
-                                                std::size_t layer_index, double damage_threshold,
-                                                double bin_width_m = 0);
+[[nodiscard]] std::vector<DamageBin> damage_map(const ParticleSet& particles,
+                                                const ShieldFrame& frame, std::size_t layer_index,
+                                                double damage_threshold, double bin_width_m = 0);
 
 /// CSV text: lateral_min_m,lateral_max_m,particles,mass_kg,failed_fraction,damaged_fraction,
 /// mean_damage,max_damage (one line per bin after the header).

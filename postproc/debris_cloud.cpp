@@ -91,9 +91,8 @@ DebrisCloud measure_debris_cloud(const ParticleSet& ps, const ShieldFrame& frame
   if (members.empty()) return c;
 
   // Mass-weighted 95th percentile of the axial velocity.
-  std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) {
-    return ps.velocity[a][ax] < ps.velocity[b][ax];
-  });
+  std::sort(members.begin(), members.end(),
+            [&](std::size_t a, std::size_t b) { return ps.velocity[a][ax] < ps.velocity[b][ax]; });
   double cumulative = 0;
   c.leading_edge_velocity_p95_m_s = ps.velocity[members.back()][ax];
   for (const auto i : members) {
@@ -105,8 +104,8 @@ DebrisCloud measure_debris_cloud(const ParticleSet& ps, const ShieldFrame& frame
   }
 
   if (c.leading_edge_velocity_m_s > 0) {
-    c.half_angle_deg = std::atan(c.radial_velocity_m_s / c.leading_edge_velocity_m_s) * 180.0 /
-                       std::numbers::pi;
+    c.half_angle_deg =
+        std::atan(c.radial_velocity_m_s / c.leading_edge_velocity_m_s) * 180.0 / std::numbers::pi;
   } else {
     c.half_angle_deg = c.radial_velocity_m_s > 0 ? 90.0 : 0.0;
   }

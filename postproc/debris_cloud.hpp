@@ -27,6 +27,7 @@
 //   (what the wall has received).
 #include <cstddef>
 #include <vector>
+
 #include "postproc/fragments.hpp"
 #include "postproc/shield_frame.hpp"
 
@@ -39,7 +40,7 @@ struct MaterialShare {
 };
 
 struct MassBin {
-  int decade = 0;            // bin [10^decade, 10^(decade+1)) kg
+  int decade = 0;  // bin [10^decade, 10^(decade+1)) kg
   std::size_t fragments = 0;
   double mass_kg = 0;
 };
@@ -64,11 +65,13 @@ struct DebrisCloud {
 };
 
 /// debris(i) as defined above; intact_by_layer[k] is LayerIntegrity::intact of frame.layers[k].
-[[nodiscard]] std::vector<char> debris_mask(const ParticleSet& particles, const ShieldFrame& frame,
-                                            const std::vector<const std::vector<char>*>& intact_by_layer);
+[[nodiscard]] std::vector<char> debris_mask(
+    const ParticleSet& particles, const ShieldFrame& frame,
+    const std::vector<const std::vector<char>*>& intact_by_layer);
 
 /// The metrics above for the particles with debris[i] != 0.
-[[nodiscard]] DebrisCloud measure_debris_cloud(const ParticleSet& particles, const ShieldFrame& frame,
+[[nodiscard]] DebrisCloud measure_debris_cloud(const ParticleSet& particles,
+                                               const ShieldFrame& frame,
                                                const std::vector<char>& debris,
                                                const Fragmentation& fragments);
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+
 #include "postproc/detail/cell_list.hpp"
 #include "postproc/shield_frame.hpp"
 
@@ -47,11 +48,11 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-Components link_components(const geometry::ParticleSet& ps, const std::vector<char>& broken,
+Components link_components(const core::ParticleSet& ps, const std::vector<char>& broken,
                            const FragmentOptions& options) {
   const std::size_t n = ps.size();
   if (broken.size() != n) throw std::invalid_argument("link_components: broken mask size != N");
-  const int dims = geometry::spatial_dimension(ps.dimension);
+  const int dims = core::spatial_dimension(ps.dimension);
   const double f = options.link_factor;
 
   std::vector<std::size_t> linkable;
@@ -89,11 +90,10 @@ Components link_components(const geometry::ParticleSet& ps, const std::vector<ch
   return out;
 }
 
-
-Fragmentation find_fragments(const geometry::ParticleSet& ps, const std::vector<char>& broken,
+Fragmentation find_fragments(const core::ParticleSet& ps, const std::vector<char>& broken,
                              const FragmentOptions& options) {
   const std::size_t n = ps.size();
-  const int dims = geometry::spatial_dimension(ps.dimension);
+  const int dims = core::spatial_dimension(ps.dimension);
   const Components components = link_components(ps, broken, options);
   const std::vector<int>& group = components.label;
   const std::size_t groups = components.count;
@@ -101,13 +101,14 @@ Fragmentation find_fragments(const geometry::ParticleSet& ps, const std::vector<
   int bodies = static_cast<int>(ps.body_names.size());
   for (const auto b : ps.body) bodies = std::max(bodies, b + 1);
   const double s = spacing_of(ps);
-  const bool axisymmetric = ps.dimension == geometry::Dimension::axisymmetric;
+  const bool axisymmetric = ps.dimension == core::Dimension::axisymmetric;
   constexpr double inf = std::numeric_limits<double>::infinity();
 
   std::vector<Fragment> fragments(groups);
-  std::vector<geometry::Vec3d> lo(groups, geometry::Vec3d{inf, inf, inf});
-  std::vector<geometry::Vec3d> hi(groups, geometry::Vec3d{-inf, -inf, -inf});
-  for (auto& fr : fragments) fr.mass_by_body_kg.assign(static_cast<std::size_t>(std::max(bodies, 1)), 0.0);
+  std::vector<core::Vec3d> lo(groups, core::Vec3d{inf, inf, inf});
+  std::vector<core::Vec3d> hi(groups, core::Vec3d{-inf, -inf, -inf});
+  for (auto& fr : fragments)
+    fr.mass_by_body_kg.assign(static_cast<std::size_t>(std::max(bodies, 1)), 0.0);
   std::vector<char> seen(groups, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const auto g = static_cast<std::size_t>(group[i]);
@@ -144,15 +145,16 @@ Fragmentation find_fragments(const geometry::ParticleSet& ps, const std::vector<
       if (axisymmetric && ud == 0 && lo[g][0] < s) extent = 2.0 * hi[g][0] + s;
       fr.size_m = std::max(fr.size_m, extent);
     }
-    fr.body = static_cast<int>(std::max_element(fr.mass_by_body_kg.begin(),
-                                                fr.mass_by_body_kg.end()) -
-                               fr.mass_by_body_kg.begin());
+    fr.body =
+        static_cast<int>(std::max_element(fr.mass_by_body_kg.begin(), fr.mass_by_body_kg.end()) -
+                         fr.mass_by_body_kg.begin());
   }
 
   std::vector<std::size_t> order(fragments.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return fragments[a].mass_kg > fragments[b].mass_kg;  // groups are already in first-particle order
+    return fragments[a].mass_kg >
+           fragments[b].mass_kg;  // groups are already in first-particle order
   });
   Fragmentation out;
   out.fragments.reserve(fragments.size());

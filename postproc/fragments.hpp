@@ -21,7 +21,8 @@
 // Fragment ids are 0, 1, ... in decreasing mass (ties: lowest first particle index first).
 #include <cstddef>
 #include <vector>
-#include "geometry/particle_set.hpp"
+
+#include "core/particle_set.hpp"
 
 namespace sphield::postproc {
 
@@ -35,8 +36,8 @@ struct FragmentOptions {
 struct Fragment {
   int id = 0;
   double mass_kg = 0;
-  geometry::Vec3d centre_m{0, 0, 0};
-  geometry::Vec3d velocity_m_s{0, 0, 0};
+  core::Vec3d centre_m{0, 0, 0};
+  core::Vec3d velocity_m_s{0, 0, 0};
   double speed_m_s = 0;
   double size_m = 0;
   std::size_t particles = 0;
@@ -46,8 +47,8 @@ struct Fragment {
 };
 
 struct Fragmentation {
-  std::vector<int> fragment_of;      // per particle: fragment id
-  std::vector<Fragment> fragments;   // by id
+  std::vector<int> fragment_of;     // per particle: fragment id
+  std::vector<Fragment> fragments;  // by id
 };
 
 /// Connected components alone: label[i] in 0 .. count-1, numbered in order of first particle.
@@ -55,12 +56,12 @@ struct Components {
   std::vector<int> label;
   std::size_t count = 0;
 };
-[[nodiscard]] Components link_components(const geometry::ParticleSet& particles,
+[[nodiscard]] Components link_components(const core::ParticleSet& particles,
                                          const std::vector<char>& broken,
                                          const FragmentOptions& options);
 
 /// Fragments of a particle set; broken[i] != 0 marks broken particles (size N).
-[[nodiscard]] Fragmentation find_fragments(const geometry::ParticleSet& particles,
+[[nodiscard]] Fragmentation find_fragments(const core::ParticleSet& particles,
                                            const std::vector<char>& broken,
                                            const FragmentOptions& options);
 

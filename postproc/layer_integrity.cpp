@@ -1,8 +1,6 @@
 // Layer integrity: intact part, occupancy grid, through path, hole, material behind, spall.
 #include "postproc/layer_integrity.hpp"
 
-#include "postproc/particle_state.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,13 +9,18 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "postproc/particle_state.hpp"
+
 namespace sphield::postproc {
 
 std::string_view to_string(FailureMode mode) {
   switch (mode) {
-    case FailureMode::none: return "none";
-    case FailureMode::detached_spall: return "detached_spall";
-    case FailureMode::perforation: return "perforation";
+    case FailureMode::none:
+      return "none";
+    case FailureMode::detached_spall:
+      return "detached_spall";
+    case FailureMode::perforation:
+      return "perforation";
   }
   throw std::logic_error("to_string: unhandled FailureMode");
 }
@@ -114,7 +117,7 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
     throw std::invalid_argument("analyse_layer: mask sizes differ from the particle count");
   }
   const Dimension dim = ps.dimension;
-  const int dims = geometry::spatial_dimension(dim);
+  const int dims = core::spatial_dimension(dim);
   const auto ax = static_cast<std::size_t>(axial_axis(dim));
   const double s = frame.spacing_m;
   const double f = options.link_factor;
@@ -196,7 +199,8 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
   auto size_grid = [&]() {
     for (int d = 0; d < dims; ++d) {
       const auto ud = static_cast<std::size_t>(d);
-      g.n[ud] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((hi[ud] - g.lo[ud]) / g.c)));
+      g.n[ud] = std::max<std::int64_t>(
+          1, static_cast<std::int64_t>(std::ceil((hi[ud] - g.lo[ud]) / g.c)));
     }
   };
   size_grid();
@@ -328,7 +332,8 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
         }
         const double area = static_cast<double>(open_cells) * g.c * g.c * mirror;
         const double gap = faces > 0 ? gap_sum / static_cast<double>(faces) : 0.0;
-        narrowest = std::min(narrowest, std::max(0.0, 2.0 * std::sqrt(area / std::numbers::pi) + 2.0 * gap));
+        narrowest = std::min(narrowest,
+                             std::max(0.0, 2.0 * std::sqrt(area / std::numbers::pi) + 2.0 * gap));
       }
     }
     out.hole_diameter_m = std::isfinite(narrowest) ? narrowest : 0.0;
@@ -337,9 +342,12 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
   auto in_rear_region = [&](const Vec3d& x) {
     std::array<std::int64_t, 3> idx{0, 0, 0};
     switch (locate(g, x, idx)) {
-      case Where::after: return true;
-      case Where::inside: return rear[static_cast<std::size_t>(g.index(idx))] != 0;
-      default: return false;
+      case Where::after:
+        return true;
+      case Where::inside:
+        return rear[static_cast<std::size_t>(g.index(idx))] != 0;
+      default:
+        return false;
     }
   };
 

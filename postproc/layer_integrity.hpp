@@ -49,6 +49,7 @@
 #include <cstddef>
 #include <string_view>
 #include <vector>
+
 #include "postproc/fragments.hpp"
 #include "postproc/post_options.hpp"
 #include "postproc/shield_frame.hpp"
@@ -59,12 +60,13 @@ namespace sphield::postproc {
 inline constexpr double damaged_not_failed_threshold = 0.01;
 
 enum class FailureMode { none = 0, detached_spall = 1, perforation = 2 };  // ordered by severity
-[[nodiscard]] std::string_view to_string(FailureMode mode);  // "none" | "detached_spall" | "perforation"
+[[nodiscard]] std::string_view to_string(
+    FailureMode mode);  // "none" | "detached_spall" | "perforation"
 
 struct LayerIntegrity {
   std::size_t layer_index = 0;
-  double mass_kg = 0;                      // the layer body's mass
-  double intact_mass_kg = 0;               // mass of the intact part
+  double mass_kg = 0;         // the layer body's mass
+  double intact_mass_kg = 0;  // mass of the intact part
   bool through_path = false;
   double hole_diameter_m = 0;
   double material_behind_mass_kg = 0;
@@ -78,8 +80,8 @@ struct LayerIntegrity {
   /// damage model weakened without fracturing it (the seed's conclusion compares it with fracture).
   double damaged_not_failed_fraction = 0;
   FailureMode mode = FailureMode::none;
-  std::vector<char> intact;                // per particle: in the intact part
-  std::vector<char> spall;                 // per particle: in a spall fragment
+  std::vector<char> intact;  // per particle: in the intact part
+  std::vector<char> spall;   // per particle: in a spall fragment
 };
 
 /// Analyses frame.layers[layer_index]. broken: broken_mask(); same_body: link_components() with

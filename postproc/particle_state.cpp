@@ -1,17 +1,17 @@
 // Damage and failure flags of a snapshot's particles.
 #include "postproc/particle_state.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace sphield::postproc {
 
-std::vector<char> failed_flags(const geometry::ParticleSet& particles) {
+std::vector<char> failed_flags(const core::ParticleSet& particles) {
   std::vector<char> failed(particles.size(), 0);
   const auto it = particles.scalars.find("failed");
   if (it == particles.scalars.end()) return failed;
@@ -19,7 +19,7 @@ std::vector<char> failed_flags(const geometry::ParticleSet& particles) {
   return failed;
 }
 
-std::vector<double> particle_damage(const geometry::ParticleSet& particles) {
+std::vector<double> particle_damage(const core::ParticleSet& particles) {
   std::vector<double> damage(particles.size(), 0.0);
   // The composite's damage tensor in full: damage_z is the hoop component in axisymmetric runs
   // (and the out-of-plane one in 3-D), damage_xz and damage_yz exist in 3-D only.
@@ -31,7 +31,7 @@ std::vector<double> particle_damage(const geometry::ParticleSet& particles) {
     if (it == particles.scalars.end()) continue;
     for (std::size_t i = 0; i < damage.size(); ++i) {
       if (!std::isfinite(it->second[i])) {
-        throw geometry::InputError(geometry::input_error_text(
+        throw core::InputError(core::input_error_text(
             "", 0, fmt::format("{}[{}]", name, i), fmt::format("{}", it->second[i]),
             "damage must be finite; the snapshot's state is not usable"));
       }
@@ -45,7 +45,7 @@ std::vector<double> particle_damage(const geometry::ParticleSet& particles) {
   return damage;
 }
 
-std::vector<char> broken_mask(const geometry::ParticleSet& particles, double damage_threshold) {
+std::vector<char> broken_mask(const core::ParticleSet& particles, double damage_threshold) {
   const auto damage = particle_damage(particles);
   std::vector<char> broken(damage.size(), 0);
   for (std::size_t i = 0; i < damage.size(); ++i) broken[i] = damage[i] >= damage_threshold ? 1 : 0;

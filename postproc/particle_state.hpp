@@ -8,17 +8,18 @@
 // "failed" is the limiting specific dissipation criterion (seed eq. 8) set by the solver; a
 // failed particle keeps its mass and momentum but carries no tension or shear.
 #include <vector>
-#include "geometry/particle_set.hpp"
+
+#include "core/particle_set.hpp"
 
 namespace sphield::postproc {
 
-/// damage(i) for every particle, as defined above. Throws geometry::InputError at a non-finite
+/// damage(i) for every particle, as defined above. Throws core::InputError at a non-finite
 /// damage value (a NaN would otherwise read as undamaged and give the verdict "none").
-[[nodiscard]] std::vector<double> particle_damage(const geometry::ParticleSet& particles);
+[[nodiscard]] std::vector<double> particle_damage(const core::ParticleSet& particles);
 /// The failed flag (scalar "failed" > 0.5) for every particle; all false when absent.
-[[nodiscard]] std::vector<char> failed_flags(const geometry::ParticleSet& particles);
+[[nodiscard]] std::vector<char> failed_flags(const core::ParticleSet& particles);
 /// broken(i) for every particle, as defined above.
-[[nodiscard]] std::vector<char> broken_mask(const geometry::ParticleSet& particles,
+[[nodiscard]] std::vector<char> broken_mask(const core::ParticleSet& particles,
                                             double damage_threshold);
 
 }  // namespace sphield::postproc

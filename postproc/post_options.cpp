@@ -1,15 +1,17 @@
 // Range checks of the post-processor's thresholds.
 #include "postproc/post_options.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
-#include "geometry/input_error.hpp"
+
+#include <cmath>
+
+#include "core/input_error.hpp"
 
 namespace sphield::postproc {
 
 void check_options(const PostOptions& options) {
   auto fail = [](const char* name, double value, const char* range) {
-    throw geometry::InputError(fmt::format("option --{} = {}: must be {}", name, value, range));
+    throw core::InputError(fmt::format("option --{} = {}: must be {}", name, value, range));
   };
   if (!(options.damage_threshold > 0.0 && options.damage_threshold <= 1.0)) {
     fail("damage-threshold", options.damage_threshold, "in (0, 1]");

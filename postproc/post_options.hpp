@@ -28,7 +28,7 @@ struct PostOptions {
   double velocity_threshold_m_s = 10.0;
 };
 
-/// Throws geometry::InputError naming the option and its value when out of range.
+/// Throws core::InputError naming the option and its value when out of range.
 void check_options(const PostOptions& options);
 
 }  // namespace sphield::postproc

@@ -1,9 +1,11 @@
 // post.json, fragments.csv and the stdout summary table.
 #include "postproc/post_report.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
-#include "geometry/particle_set.hpp"
+
+#include <cmath>
+
+#include "core/particle_set.hpp"
 
 namespace sphield::postproc {
 
@@ -68,7 +70,8 @@ json loading_json(const DebrisCloud& d) {
 }  // namespace
 
 nlohmann::json post_json(const RunVerdict& v, const std::vector<SnapshotAnalysis>& snapshots,
-                         const ShieldFrame& frame, const PostOptions& options, const RunInfo& info) {
+                         const ShieldFrame& frame, const PostOptions& options,
+                         const RunInfo& info) {
   const auto& rw = v.rear_wall;
   json out;
   out["perforated"] = v.failed;
@@ -128,7 +131,7 @@ nlohmann::json post_json(const RunVerdict& v, const std::vector<SnapshotAnalysis
   }
   out["time_series"] = series;
   out["snapshots"] = snapshots.size();
-  out["dimension"] = geometry::to_string(frame.dimension);
+  out["dimension"] = core::to_string(frame.dimension);
   out["spacing_m"] = frame.spacing_m;
   out["warnings"] = info.warnings;
   if (!info.solver_status.empty()) out["solver_status"] = info.solver_status;
@@ -137,12 +140,15 @@ nlohmann::json post_json(const RunVerdict& v, const std::vector<SnapshotAnalysis
   return out;
 }
 
-std::string fragments_csv(const Fragmentation& fragments, const std::vector<std::string>& body_names,
-                          const std::vector<double>& particle_mass, const std::vector<char>& debris) {
+std::string fragments_csv(const Fragmentation& fragments,
+                          const std::vector<std::string>& body_names,
+                          const std::vector<double>& particle_mass,
+                          const std::vector<char>& debris) {
   std::vector<double> debris_mass(fragments.fragments.size(), 0.0);
   if (debris.size() == fragments.fragment_of.size() && particle_mass.size() == debris.size()) {
     for (std::size_t i = 0; i < debris.size(); ++i) {
-      if (debris[i]) debris_mass[static_cast<std::size_t>(fragments.fragment_of[i])] += particle_mass[i];
+      if (debris[i])
+        debris_mass[static_cast<std::size_t>(fragments.fragment_of[i])] += particle_mass[i];
     }
   }
   std::size_t bodies = body_names.size();
@@ -156,11 +162,11 @@ std::string fragments_csv(const Fragmentation& fragments, const std::vector<std:
   for (std::size_t b = 0; b < bodies; ++b) out += fmt::format(",mass_{}_kg", body_name(b));
   out += '\n';
   for (const auto& f : fragments.fragments) {
-    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.9g}",
-                       f.id, f.mass_kg, f.velocity_m_s[0], f.velocity_m_s[1], f.velocity_m_s[2],
-                       f.speed_m_s, f.size_m, body_name(static_cast<std::size_t>(f.body)),
-                       f.particles, f.centre_m[0], f.centre_m[1], f.centre_m[2],
-                       debris_mass[static_cast<std::size_t>(f.id)]);
+    out += fmt::format(
+        "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.9g}", f.id,
+        f.mass_kg, f.velocity_m_s[0], f.velocity_m_s[1], f.velocity_m_s[2], f.speed_m_s, f.size_m,
+        body_name(static_cast<std::size_t>(f.body)), f.particles, f.centre_m[0], f.centre_m[1],
+        f.centre_m[2], debris_mass[static_cast<std::size_t>(f.id)]);
     for (std::size_t b = 0; b < bodies; ++b) {
       out += fmt::format(",{:.9g}", b < f.mass_by_body_kg.size() ? f.mass_by_body_kg[b] : 0.0);
     }
@@ -177,7 +183,7 @@ std::string summary_table(const RunVerdict& v, const std::vector<SnapshotAnalysi
   std::string out;
   out += fmt::format("sphield-post: {} snapshots, t = {:.4g} .. {:.4g} us, {} run\n",
                      snapshots.size(), snapshots.front().time_s * 1e6,
-                     snapshots.back().time_s * 1e6, geometry::to_string(frame.dimension));
+                     snapshots.back().time_s * 1e6, core::to_string(frame.dimension));
   out += fmt::format("  verdict            {:<16} perforated (BLE failure): {}\n",
                      to_string(v.failure_mode), v.failed ? "yes" : "no");
   if (v.failure_snapshot) {
@@ -185,22 +191,24 @@ std::string summary_table(const RunVerdict& v, const std::vector<SnapshotAnalysi
                        snapshots[*v.failure_snapshot].time_s * 1e6,
                        snapshots[*v.failure_snapshot].source);
   }
-  out += fmt::format("  rear wall '{}'     failed {:.3f} %, hole {:.4g} mm, spall {:.4g} g, "
-                     "deflection {:.4g} mm, behind {:.4g} g\n",
-                     rw.name, 100 * rw.failed_fraction, rw.hole_diameter_m * 1e3,
-                     rw.spall_mass_kg * 1e3, rw.max_deflection_m * 1e3,
-                     rw.material_behind_mass_kg * 1e3);
-  out += fmt::format("  debris cloud       at t = {:.4g} us: {:.4g} g in {} fragments "
-                     "(largest {:.4g} g; projectile {:.4g} g, bumper {:.4g} g)\n",
-                     ref.time_s * 1e6, d.mass_kg * 1e3, d.fragments,
-                     d.largest_fragment_mass_kg * 1e3, d.projectile.mass_kg * 1e3,
-                     d.bumper.mass_kg * 1e3);
-  out += fmt::format("                     leading edge {:.4g} km/s (p95 {:.4g}), radial {:.4g} "
-                     "km/s, half-angle {:.3g} deg\n",
-                     d.leading_edge_velocity_m_s * 1e-3, d.leading_edge_velocity_p95_m_s * 1e-3,
-                     d.radial_velocity_m_s * 1e-3, d.half_angle_deg);
-  out += fmt::format("  rear-wall loading  peak momentum {:.4g} N s, debris energy {:.4g} J\n",
-                     v.peak_momentum_reaching_rear_wall_kg_m_s, v.peak_debris_energy_at_rear_wall_j);
+  out += fmt::format(
+      "  rear wall '{}'     failed {:.3f} %, hole {:.4g} mm, spall {:.4g} g, "
+      "deflection {:.4g} mm, behind {:.4g} g\n",
+      rw.name, 100 * rw.failed_fraction, rw.hole_diameter_m * 1e3, rw.spall_mass_kg * 1e3,
+      rw.max_deflection_m * 1e3, rw.material_behind_mass_kg * 1e3);
+  out += fmt::format(
+      "  debris cloud       at t = {:.4g} us: {:.4g} g in {} fragments "
+      "(largest {:.4g} g; projectile {:.4g} g, bumper {:.4g} g)\n",
+      ref.time_s * 1e6, d.mass_kg * 1e3, d.fragments, d.largest_fragment_mass_kg * 1e3,
+      d.projectile.mass_kg * 1e3, d.bumper.mass_kg * 1e3);
+  out += fmt::format(
+      "                     leading edge {:.4g} km/s (p95 {:.4g}), radial {:.4g} "
+      "km/s, half-angle {:.3g} deg\n",
+      d.leading_edge_velocity_m_s * 1e-3, d.leading_edge_velocity_p95_m_s * 1e-3,
+      d.radial_velocity_m_s * 1e-3, d.half_angle_deg);
+  out +=
+      fmt::format("  rear-wall loading  peak momentum {:.4g} N s, debris energy {:.4g} J\n",
+                  v.peak_momentum_reaching_rear_wall_kg_m_s, v.peak_debris_energy_at_rear_wall_j);
   out += fmt::format("  {:<18} {:<15} {:>9} {:>10} {:>10} {:>10}\n", "layer", "mode", "failed %",
                      "hole mm", "spall g", "defl mm");
   for (const auto& l : v.layers) {

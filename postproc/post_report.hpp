@@ -25,21 +25,22 @@
 //   time_series       [{time_s, snapshot, failure_mode, fragments, rear_wall {...},
 //                       debris_cloud {...}, rear_wall_loading {...}}] one per snapshot
 //   snapshots, dimension, spacing_m, warnings, sphield_version, git_revision (of sphield-post,
-//                     geometry/build_info.hpp)
+//                     core/build_info.hpp)
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
-#include "geometry/build_info.hpp"
+
+#include "core/build_info.hpp"
 #include "postproc/post_options.hpp"
 #include "postproc/run_analysis.hpp"
 
 namespace sphield::postproc {
 
 struct RunInfo {
-  std::string version = geometry::sphield_version();    // this build's sphield version
-  std::vector<std::string> warnings;   // e.g. case text unreadable, frame from particles
-  std::string solver_status;           // summary.json's status, "" when absent
-  std::string git_revision = geometry::git_revision();  // this build's git revision or "unknown"
+  std::string version = core::sphield_version();  // this build's sphield version
+  std::vector<std::string> warnings;              // e.g. case text unreadable, frame from particles
+  std::string solver_status;                      // summary.json's status, "" when absent
+  std::string git_revision = core::git_revision();  // this build's git revision or "unknown"
 };
 
 [[nodiscard]] nlohmann::json post_json(const RunVerdict& verdict,

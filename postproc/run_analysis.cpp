@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+
 #include "postproc/particle_state.hpp"
 
 namespace sphield::postproc {
@@ -40,7 +41,8 @@ SnapshotAnalysis analyse_snapshot(const ParticleSet& ps, const ShieldFrame& fram
   return out;
 }
 
-RunVerdict combine_snapshots(const std::vector<SnapshotAnalysis>& snapshots, const ShieldFrame& frame) {
+RunVerdict combine_snapshots(const std::vector<SnapshotAnalysis>& snapshots,
+                             const ShieldFrame& frame) {
   if (snapshots.empty()) throw std::invalid_argument("combine_snapshots: no snapshots");
   for (std::size_t t = 1; t < snapshots.size(); ++t) {
     if (snapshots[t].time_s < snapshots[t - 1].time_s) {
@@ -84,11 +86,14 @@ RunVerdict combine_snapshots(const std::vector<SnapshotAnalysis>& snapshots, con
     if (!first_debris) first_debris = t;
     if (d.at_rear_wall.mass_kg == 0.0) free_flight = t;
   }
-  v.debris_reference = free_flight ? *free_flight : first_debris ? *first_debris : snapshots.size() - 1;
+  v.debris_reference = free_flight    ? *free_flight
+                       : first_debris ? *first_debris
+                                      : snapshots.size() - 1;
 
   for (const auto& snap : snapshots) {
     const auto& d = snap.debris;
-    v.peak_debris_mass_at_rear_wall_kg = std::max(v.peak_debris_mass_at_rear_wall_kg, d.at_rear_wall.mass_kg);
+    v.peak_debris_mass_at_rear_wall_kg =
+        std::max(v.peak_debris_mass_at_rear_wall_kg, d.at_rear_wall.mass_kg);
     v.peak_debris_momentum_at_rear_wall_kg_m_s =
         std::max(v.peak_debris_momentum_at_rear_wall_kg_m_s, d.at_rear_wall.axial_momentum_kg_m_s);
     v.peak_debris_energy_at_rear_wall_j =

@@ -21,6 +21,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+
 #include "postproc/debris_cloud.hpp"
 #include "postproc/fragments.hpp"
 #include "postproc/layer_integrity.hpp"
@@ -31,7 +32,7 @@ namespace sphield::postproc {
 
 struct SnapshotAnalysis {
   double time_s = 0;
-  std::string source;                  // where the snapshot came from (file name)
+  std::string source;  // where the snapshot came from (file name)
   std::size_t particles = 0;
   std::size_t fragments = 0;           // all fragments of the snapshot (linked across bodies)
   std::vector<LayerIntegrity> layers;  // frame.layers order; per-particle masks emptied
@@ -48,7 +49,8 @@ struct SnapshotDetail {
   std::vector<char> rear_wall_spall;
 };
 
-[[nodiscard]] SnapshotAnalysis analyse_snapshot(const ParticleSet& particles, const ShieldFrame& frame,
+[[nodiscard]] SnapshotAnalysis analyse_snapshot(const ParticleSet& particles,
+                                                const ShieldFrame& frame,
                                                 const PostOptions& options,
                                                 SnapshotDetail* detail = nullptr);
 
@@ -73,8 +75,8 @@ struct RunVerdict {
   bool failed = false;
   std::optional<std::size_t> failure_snapshot;  // first snapshot (time order) showing failure
   LayerVerdict rear_wall;
-  std::vector<LayerVerdict> layers;             // every layer, rear wall last
-  std::size_t debris_reference = 0;             // index of the reference snapshot
+  std::vector<LayerVerdict> layers;  // every layer, rear wall last
+  std::size_t debris_reference = 0;  // index of the reference snapshot
   // Loading of the rear wall, maxima over the snapshots.
   double peak_debris_mass_at_rear_wall_kg = 0;
   double peak_debris_momentum_at_rear_wall_kg_m_s = 0;  // axial

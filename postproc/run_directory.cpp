@@ -1,17 +1,19 @@
 // Reading a run directory, analysing its snapshots, writing post.json and post/.
 #include "postproc/run_directory.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <map>
-#include <optional>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include "geometry/case.hpp"
-#include "geometry/atomic_file.hpp"
-#include "geometry/input_error.hpp"
-#include "geometry/particle_file.hpp"
+#include <optional>
+
+#include "core/atomic_file.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
 #include "geometry/vtu_writer.hpp"
 #include "postproc/damage_map.hpp"
 
@@ -22,18 +24,19 @@ namespace fs = std::filesystem;
 std::vector<fs::path> list_snapshots(const fs::path& run_dir) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec)) {
-    throw geometry::InputError(fmt::format("{}: not a run directory", run_dir.string()));
+    throw core::InputError(fmt::format("{}: not a run directory", run_dir.string()));
   }
   const fs::path dir = run_dir / "snapshots";
   std::vector<fs::path> files;
   if (fs::is_directory(dir, ec)) {
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
-      if (entry.is_regular_file(ec) && entry.path().extension() == ".h5") files.push_back(entry.path());
+      if (entry.is_regular_file(ec) && entry.path().extension() == ".h5")
+        files.push_back(entry.path());
     }
   }
   if (files.empty()) {
-    throw geometry::InputError(fmt::format("{}: no snapshots (expected {}/NNNNNN.h5)",
-                                           run_dir.string(), dir.string()));
+    throw core::InputError(
+        fmt::format("{}: no snapshots (expected {}/NNNNNN.h5)", run_dir.string(), dir.string()));
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -43,11 +46,11 @@ ShieldFrame frame_for_run(const ParticleSet& first, const fs::path& source,
                           std::vector<std::string>& warnings) {
   if (!first.case_toml.empty()) {
     try {
-      const auto c = geometry::read_case_text(first.case_toml, source.string() + ":case_toml");
+      const auto c = core::read_case_text(first.case_toml, source.string() + ":case_toml");
       return frame_from_case(c, first, &warnings);
     } catch (const std::exception& e) {
-      warnings.push_back(fmt::format("case text unreadable ({}); layers taken from the particles",
-                                     e.what()));
+      warnings.push_back(
+          fmt::format("case text unreadable ({}); layers taken from the particles", e.what()));
     }
   } else {
     warnings.push_back("snapshot carries no case text; layers taken from the particles");
@@ -70,8 +73,10 @@ SummaryInfo read_summary(const fs::path& run_dir) {
   if (!in) return info;
   try {
     const auto j = nlohmann::json::parse(in);
-    if (j.contains("status") && j["status"].is_string()) info.status = j["status"].get<std::string>();
-    if (j.contains("run_id") && j["run_id"].is_string()) info.run_id = j["run_id"].get<std::string>();
+    if (j.contains("status") && j["status"].is_string())
+      info.status = j["status"].get<std::string>();
+    if (j.contains("run_id") && j["run_id"].is_string())
+      info.run_id = j["run_id"].get<std::string>();
     if (j.contains("snapshots") && j["snapshots"].is_number_integer()) {
       info.snapshots = j["snapshots"].get<std::int64_t>();
     }
@@ -84,7 +89,8 @@ SummaryInfo read_summary(const fs::path& run_dir) {
 /// The index NNNNNN of RUN/snapshots/NNNNNN.h5 (nothing for other names).
 std::optional<std::int64_t> snapshot_index(const fs::path& file) {
   const std::string stem = file.stem().string();
-  if (stem.empty() || stem.size() > 12 || stem.find_first_not_of("0123456789") != std::string::npos) {
+  if (stem.empty() || stem.size() > 12 ||
+      stem.find_first_not_of("0123456789") != std::string::npos) {
     return std::nullopt;
   }
   return std::stoll(stem);
@@ -100,8 +106,9 @@ void check_snapshot_belongs(const fs::path& file, const std::map<std::string, st
   if (summary.snapshots) {
     const auto index = snapshot_index(file);
     if (index && *index >= *summary.snapshots) {
-      throw geometry::InputError(fmt::format(
-          "{}: summary.json counts {} snapshot(s) of run {}, so this one is left from an earlier run "
+      throw core::InputError(fmt::format(
+          "{}: summary.json counts {} snapshot(s) of run {}, so this one is left from an earlier "
+          "run "
           "in the same folder; rerun with sphield-solve --overwrite or remove it",
           file.string(), *summary.snapshots, summary.run_id.empty() ? "?" : summary.run_id));
     }
@@ -110,18 +117,21 @@ void check_snapshot_belongs(const fs::path& file, const std::map<std::string, st
     expected = summary.run_id.empty() ? id : summary.run_id;
   }
   if (id != *expected) {
-    throw geometry::InputError(fmt::format(
-        "{}: the snapshot belongs to run {}, not to run {} named by {}: a stale snapshot of another "
-        "run; rerun with sphield-solve --overwrite or remove it",
-        file.string(), id.empty() ? "(none recorded)" : id, expected->empty() ? "(none recorded)" : *expected,
-        summary.run_id.empty() ? "the first snapshot" : "summary.json"));
+    throw core::InputError(
+        fmt::format("{}: the snapshot belongs to run {}, not to run {} named by {}: a stale "
+                    "snapshot of another "
+                    "run; rerun with sphield-solve --overwrite or remove it",
+                    file.string(), id.empty() ? "(none recorded)" : id,
+                    expected->empty() ? "(none recorded)" : *expected,
+                    summary.run_id.empty() ? "the first snapshot" : "summary.json"));
   }
 }
 
 }  // namespace
 
-RunAnalysis analyse_run(const fs::path& run_dir, const PostOptions& options,
-                        const std::function<void(std::size_t, std::size_t, const SnapshotAnalysis&)>& progress) {
+RunAnalysis analyse_run(
+    const fs::path& run_dir, const PostOptions& options,
+    const std::function<void(std::size_t, std::size_t, const SnapshotAnalysis&)>& progress) {
   check_options(options);
   const auto files = list_snapshots(run_dir);
   RunAnalysis run;
@@ -133,19 +143,20 @@ RunAnalysis analyse_run(const fs::path& run_dir, const PostOptions& options,
   }
   for (std::size_t k = 0; k < files.size(); ++k) {
     std::map<std::string, std::string> text;
-    ParticleSet ps = geometry::read_particle_file(files[k], &text);
+    ParticleSet ps = core::read_particle_file(files[k], &text);
     check_snapshot_belongs(files[k], text, summary, run_id);
     if (k == 0) run.frame = frame_for_run(ps, files[k], run.info.warnings);
     if (ps.dimension != run.frame.dimension) {
-      throw geometry::InputError(fmt::format("{}: dimension {} differs from the first snapshot's",
-                                             files[k].string(), geometry::to_string(ps.dimension)));
+      throw core::InputError(fmt::format("{}: dimension {} differs from the first snapshot's",
+                                         files[k].string(), core::to_string(ps.dimension)));
     }
     const bool last = k + 1 == files.size();
-    SnapshotAnalysis a = analyse_snapshot(ps, run.frame, options, last ? &run.last_detail : nullptr);
+    SnapshotAnalysis a =
+        analyse_snapshot(ps, run.frame, options, last ? &run.last_detail : nullptr);
     a.source = files[k].filename().string();
     if (!run.snapshots.empty() && a.time_s < run.snapshots.back().time_s) {
-      throw geometry::InputError(fmt::format("{}: time {} s is before the previous snapshot's",
-                                             files[k].string(), a.time_s));
+      throw core::InputError(fmt::format("{}: time {} s is before the previous snapshot's",
+                                         files[k].string(), a.time_s));
     }
     run.snapshots.push_back(std::move(a));
     if (last) run.last = std::move(ps);
@@ -156,7 +167,7 @@ RunAnalysis analyse_run(const fs::path& run_dir, const PostOptions& options,
 }
 
 void write_text_file(const fs::path& file, const std::string& text) {
-  geometry::write_file_atomically(file, text);
+  core::write_file_atomically(file, text);
 }
 
 std::vector<fs::path> write_post_outputs(const RunAnalysis& run, const PostOptions& options,
@@ -167,7 +178,8 @@ std::vector<fs::path> write_post_outputs(const RunAnalysis& run, const PostOptio
   const fs::path post_dir = parent / "post";
   std::error_code ec;
   fs::create_directories(post_dir, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot create {}: {}", post_dir.string(), ec.message()));
+  if (ec)
+    throw std::runtime_error(fmt::format("cannot create {}: {}", post_dir.string(), ec.message()));
 
   const auto json = post_json(run.verdict, run.snapshots, run.frame, options, run.info);
   write_text_file(json_file, json.dump(2) + "\n");

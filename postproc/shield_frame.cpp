@@ -1,11 +1,13 @@
 // Coordinate conventions and the shield frame built from a case or from the particles.
 #include "postproc/shield_frame.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <fmt/format.h>
-#include "geometry/input_error.hpp"
+
+#include "core/input_error.hpp"
 
 namespace sphield::postproc {
 
@@ -96,14 +98,14 @@ ShieldFrame frame_from_particles(const ParticleSet& first) {
     frame.layers.push_back(layer);
   }
   if (frame.layers.empty()) {
-    throw geometry::InputError("particle set has no layer body (only the projectile)");
+    throw core::InputError("particle set has no layer body (only the projectile)");
   }
   std::sort(frame.layers.begin(), frame.layers.end(),
             [](const LayerFrame& a, const LayerFrame& b) { return a.front_m < b.front_m; });
   return frame;
 }
 
-ShieldFrame frame_from_case(const geometry::Case& c, const ParticleSet& first,
+ShieldFrame frame_from_case(const core::Case& c, const ParticleSet& first,
                             std::vector<std::string>* warnings) {
   ShieldFrame frame;
   frame.dimension = first.dimension;
@@ -133,12 +135,13 @@ ShieldFrame frame_from_case(const geometry::Case& c, const ParticleSet& first,
     const auto b = static_cast<std::size_t>(layer.body);
     if (b < extents.size() && extents[b].particles > 0) {
       const auto& e = extents[b];
-      const bool agrees = std::abs(e.axial_min - layer.front_m) <= s &&
-                          std::abs(e.axial_max - layer.rear_m) <= s;
+      const bool agrees =
+          std::abs(e.axial_min - layer.front_m) <= s && std::abs(e.axial_max - layer.rear_m) <= s;
       if (!agrees) {
-        warn(fmt::format("layer '{}': case faces [{:.6g}, {:.6g}] m disagree with its particles "
-                         "[{:.6g}, {:.6g}] m; using the particles",
-                         in.name, layer.front_m, layer.rear_m, e.axial_min, e.axial_max));
+        warn(
+            fmt::format("layer '{}': case faces [{:.6g}, {:.6g}] m disagree with its particles "
+                        "[{:.6g}, {:.6g}] m; using the particles",
+                        in.name, layer.front_m, layer.rear_m, e.axial_min, e.axial_max));
         layer.front_m = e.axial_min - 0.5 * s;
         layer.rear_m = e.axial_max + 0.5 * s;
         layer.half_width_m = e.lateral_max + 0.5 * s;
@@ -148,12 +151,14 @@ ShieldFrame frame_from_case(const geometry::Case& c, const ParticleSet& first,
       if (first.time_s <= 0.0 || !agrees) layer.reference_rear_axial_m = e.axial_max;
     } else {
       // Without its particles a layer would read as gone, i.e. perforated: refuse instead.
-      throw geometry::InputError(fmt::format("layer '{}' (body {}) has no particles in the first "
-                                             "snapshot", in.name, layer.body));
+      throw core::InputError(
+          fmt::format("layer '{}' (body {}) has no particles in the first "
+                      "snapshot",
+                      in.name, layer.body));
     }
     frame.layers.push_back(layer);
   }
-  if (frame.layers.empty()) throw geometry::InputError("case has no [[layer]]");
+  if (frame.layers.empty()) throw core::InputError("case has no [[layer]]");
   return frame;
 }
 

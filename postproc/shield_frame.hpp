@@ -12,21 +12,22 @@
 #include <cstddef>
 #include <string>
 #include <vector>
-#include "geometry/case.hpp"
-#include "geometry/particle_set.hpp"
+
+#include "core/case.hpp"
+#include "core/particle_set.hpp"
 
 namespace sphield::postproc {
 
-using geometry::Dimension;
-using geometry::ParticleSet;
-using geometry::Vec3d;
+using core::Dimension;
+using core::ParticleSet;
+using core::Vec3d;
 
 struct LayerFrame {
-  std::string name;             // body name (the case's layer name)
-  int body = -1;                // body id in the particle files
-  double front_m = 0;           // original front face along the axial axis
-  double rear_m = 0;            // original rear face
-  double half_width_m = 0;      // half the lateral extent (the radius of axisymmetric/3-D plates)
+  std::string name;         // body name (the case's layer name)
+  int body = -1;            // body id in the particle files
+  double front_m = 0;       // original front face along the axial axis
+  double rear_m = 0;        // original rear face
+  double half_width_m = 0;  // half the lateral extent (the radius of axisymmetric/3-D plates)
   /// Axial position of the rearmost particle row before the impact: the zero of the rear-face
   /// deflection (the lattice puts it half a row pitch inside the rear face).
   double reference_rear_axial_m = 0;
@@ -34,8 +35,8 @@ struct LayerFrame {
 
 struct ShieldFrame {
   Dimension dimension = Dimension::planar;
-  double spacing_m = 0;         // initial lattice spacing s
-  int projectile_body = 0;      // "projectile"
+  double spacing_m = 0;            // initial lattice spacing s
+  int projectile_body = 0;         // "projectile"
   std::vector<LayerFrame> layers;  // front to back; layers.front() the bumper, back() the rear wall
 
   [[nodiscard]] const LayerFrame& bumper() const { return layers.front(); }
@@ -58,12 +59,12 @@ struct ShieldFrame {
 /// The frame from a case (layer faces and widths) and the first snapshot (body ids by name,
 /// spacing, reference rear rows). A layer whose particles disagree with the case faces by more
 /// than one spacing takes its faces from the particles, with a message appended to warnings.
-/// Throws geometry::InputError when a layer has no particles in the first snapshot.
-[[nodiscard]] ShieldFrame frame_from_case(const geometry::Case& c, const ParticleSet& first,
+/// Throws core::InputError when a layer has no particles in the first snapshot.
+[[nodiscard]] ShieldFrame frame_from_case(const core::Case& c, const ParticleSet& first,
                                           std::vector<std::string>* warnings = nullptr);
 /// The frame from the particles alone (no case text): bodies 1..n-1 are the layers in id order,
 /// faces at the extreme particle rows -/+ half a spacing, half width at the largest lateral
-/// distance + half a spacing. Throws geometry::InputError when the set has no layer body.
+/// distance + half a spacing. Throws core::InputError when the set has no layer body.
 [[nodiscard]] ShieldFrame frame_from_particles(const ParticleSet& first);
 
 }  // namespace sphield::postproc

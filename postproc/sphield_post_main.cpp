@@ -7,6 +7,11 @@
 // prints a summary table on stdout. Progress and warnings go to stderr. Refuses snapshots that
 // are not finite or not of the run summary.json names (stale files of an earlier run). Exit
 // status: 0 done, 2 bad input (one line "error: ..."), 1 other failures (disk full).
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -15,12 +20,7 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "postproc/post_options.hpp"
 #include "postproc/run_directory.hpp"
 
@@ -29,9 +29,10 @@ namespace {
 namespace post = sphield::postproc;
 
 int run(int argc, char** argv) {
-  CLI::App app{"sphield-post: fragments, debris cloud and the rear-wall verdict (perforation or\n"
-               "detached spall, the ballistic-limit criterion) from a run's snapshots.",
-               "sphield-post"};
+  CLI::App app{
+      "sphield-post: fragments, debris cloud and the rear-wall verdict (perforation or\n"
+      "detached spall, the ballistic-limit criterion) from a run's snapshots.",
+      "sphield-post"};
   std::filesystem::path run_dir;
   std::filesystem::path output;
   post::PostOptions options;
@@ -61,7 +62,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-post --help)\n", sphield::geometry::one_line(e.what()));
+    fmt::print(stderr, "error: {} (see sphield-post --help)\n", sphield::core::one_line(e.what()));
     return 2;
   }
 
@@ -74,19 +75,21 @@ int run(int argc, char** argv) {
     const auto parent = output.parent_path();
     std::error_code ec;
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
-      throw sphield::geometry::InputError("output folder '" + parent.string() + "' does not exist");
+      throw sphield::core::InputError("output folder '" + parent.string() + "' does not exist");
     }
     if (std::filesystem::is_directory(output, ec) || output.filename().empty()) {
-      throw sphield::geometry::InputError(sphield::geometry::input_error_text(
+      throw sphield::core::InputError(sphield::core::input_error_text(
           "", 0, "-o", output.string(), "is a directory; name the post.json file to write"));
     }
     // The output may not be one of the inputs (a snapshot or summary.json, by inode).
     std::vector<std::filesystem::path> inputs = {run_dir / "summary.json"};
-    for (const auto& e : std::filesystem::directory_iterator(run_dir / "snapshots", ec)) inputs.push_back(e.path());
+    for (const auto& e : std::filesystem::directory_iterator(run_dir / "snapshots", ec))
+      inputs.push_back(e.path());
     for (const auto& in : inputs) {
       if (std::filesystem::equivalent(output, in, ec)) {
-        throw sphield::geometry::InputError(sphield::geometry::input_error_text(
-            "", 0, "-o", output.string(), "is the input " + in.string() + "; choose another output file"));
+        throw sphield::core::InputError(sphield::core::input_error_text(
+            "", 0, "-o", output.string(),
+            "is the input " + in.string() + "; choose another output file"));
       }
     }
   }
@@ -96,10 +99,11 @@ int run(int argc, char** argv) {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double eta = elapsed / static_cast<double>(k) * static_cast<double>(n - k);
-        log->info("snapshot {}/{} {} t = {:.4g} us: rear wall {}, debris {:.4g} g, {} fragments "
-                  "(ETA {:.1f} s)",
-                  k, n, a.source, a.time_s * 1e6, post::to_string(a.rear_wall().mode),
-                  a.debris.mass_kg * 1e3, a.fragments, eta);
+        log->info(
+            "snapshot {}/{} {} t = {:.4g} us: rear wall {}, debris {:.4g} g, {} fragments "
+            "(ETA {:.1f} s)",
+            k, n, a.source, a.time_s * 1e6, post::to_string(a.rear_wall().mode),
+            a.debris.mass_kg * 1e3, a.fragments, eta);
       });
   for (const auto& w : analysis.info.warnings) log->warn("{}", w);
   const auto written = post::write_post_outputs(analysis, options, output);
@@ -116,11 +120,11 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // ulimit -f: EFBIG, one line and exit 1, not a signal
   try {
     return run(argc, argv);
-  } catch (const sphield::geometry::InputError& e) {
-    fmt::print(stderr, "error: {}\n", sphield::geometry::one_line(e.what()));
+  } catch (const sphield::core::InputError& e) {
+    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", sphield::geometry::one_line(e.what()));
+    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
     return 1;
   }
 }

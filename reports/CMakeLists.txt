@@ -23,7 +23,7 @@ add_library(sphield_reports
 )
 add_library(sphield::reports ALIAS sphield_reports)
 target_link_libraries(sphield_reports
-  PUBLIC sphield::postproc sphield::studies sphield::geometry nlohmann_json::nlohmann_json
+  PUBLIC sphield::postproc sphield::studies sphield::core nlohmann_json::nlohmann_json
   PRIVATE sphield::warnings fmt::fmt tomlplusplus::tomlplusplus
           VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
           VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle VTK::IOImage)

@@ -1,14 +1,14 @@
 #include "reports/ble_curve.hpp"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include <fmt/format.h>
-#include <toml++/toml.h>
-
-#include "geometry/layout.hpp"
-#include "geometry/toml_reader.hpp"
+#include "core/material_density.hpp"
+#include "core/toml_reader.hpp"
 
 namespace sphield::reports {
 
@@ -19,16 +19,17 @@ constexpr double deg = std::numbers::pi / 180.0;
 double k_h_from(const std::filesystem::path& study_toml) {
   if (study_toml.empty()) return 0.6;
   try {
-    const toml::table root = geometry::parse_toml_file(study_toml);  // size and depth capped
+    const toml::table root = core::parse_toml_file(study_toml);  // size and depth capped
     return root["study"]["ble"]["k_h"].value_or(0.6);
-  } catch (const geometry::InputError&) {
+  } catch (const core::InputError&) {
     return 0.6;
   }
 }
 
 /// The model from study.json's ble.parameters (written since the study driver records every
 /// input of the BLE, overrides included); empty when a parameter is missing.
-std::optional<studies::BleModel> model_from_parameters(const std::string& name, const nlohmann::json& parameters) {
+std::optional<studies::BleModel> model_from_parameters(const std::string& name,
+                                                       const nlohmann::json& parameters) {
   bool complete = true;
   auto value = [&](const char* key) {
     const auto v = json_number(parameters, {key, "value"});
@@ -37,14 +38,17 @@ std::optional<studies::BleModel> model_from_parameters(const std::string& name, 
   };
   std::optional<studies::BleModel> model;
   if (name == "whipple") {
-    model = studies::WhippleShield{value("bumper_thickness"), value("bumper_density"), value("standoff"),
-                                   value("rear_wall_thickness"), value("rear_wall_yield")};
+    model = studies::WhippleShield{value("bumper_thickness"), value("bumper_density"),
+                                   value("standoff"), value("rear_wall_thickness"),
+                                   value("rear_wall_yield")};
   } else if (name == "stuffed_whipple") {
-    model = studies::StuffedWhippleShield{value("areal_density"), value("standoff"), value("rear_wall_thickness"),
-                                          value("rear_wall_density"), value("rear_wall_yield"), value("k_h")};
+    model = studies::StuffedWhippleShield{value("areal_density"),       value("standoff"),
+                                          value("rear_wall_thickness"), value("rear_wall_density"),
+                                          value("rear_wall_yield"),     value("k_h")};
   } else if (name == "triple_wall") {
-    model = studies::TripleWallShield{value("bumper_thickness"), value("bumper_density"), value("standoff"),
-                                      value("rear_wall_thickness"), value("rear_wall_density"), value("rear_wall_yield")};
+    model = studies::TripleWallShield{value("bumper_thickness"),  value("bumper_density"),
+                                      value("standoff"),          value("rear_wall_thickness"),
+                                      value("rear_wall_density"), value("rear_wall_yield")};
   }
   if (!complete) return std::nullopt;
   return model;
@@ -84,8 +88,10 @@ StudyBle study_ble(const StudyInputs& study) {
   if (ble.contains("parameters") && ble["parameters"].is_object()) {
     candidate = model_from_parameters(out.name, ble["parameters"]);
     from_parameters = candidate.has_value();
-    if (auto rho = json_number(ble, {"parameters", "projectile_density", "value"})) out.projectile_density_kg_m3 = *rho;
-    if (const auto* st = candidate ? std::get_if<studies::StuffedWhippleShield>(&*candidate) : nullptr) {
+    if (auto rho = json_number(ble, {"parameters", "projectile_density", "value"}))
+      out.projectile_density_kg_m3 = *rho;
+    if (const auto* st =
+            candidate ? std::get_if<studies::StuffedWhippleShield>(&*candidate) : nullptr) {
       out.label = fmt::format("stuffed Whipple BLE (K_H = {:g})", st->k_h);
     }
   }
@@ -116,7 +122,8 @@ StudyBle study_ble(const StudyInputs& study) {
       try {
         for (std::size_t i = 0; i + 1 < layers.size(); ++i) {
           thickness += layers[i].thickness_m;
-          mass += layers[i].thickness_m * geometry::material_density(study.materials_dir, layers[i].material);
+          mass += layers[i].thickness_m *
+                  core::material_density(study.materials_dir, layers[i].material);
         }
         t.bumper_thickness_m = thickness;
         t.bumper_density_kg_m3 = thickness > 0 ? mass / thickness : 0;
@@ -125,8 +132,9 @@ StudyBle study_ble(const StudyInputs& study) {
         out.note = std::string("the triple-wall bumpers' densities are unknown: ") + e.what();
       }
     } else {
-      out.note = "the triple-wall BLE needs the base case's layers: " +
-                 (study.base_case_error.empty() ? std::string("no base case") : study.base_case_error);
+      out.note =
+          "the triple-wall BLE needs the base case's layers: " +
+          (study.base_case_error.empty() ? std::string("no base case") : study.base_case_error);
     }
   } else {
     out.note = "unknown BLE model '" + out.name + "'";
@@ -139,7 +147,8 @@ StudyBle study_ble(const StudyInputs& study) {
     if (!row.ble_diameter_m) continue;
     double d = 0;
     try {
-      d = studies::critical_diameter(*candidate, out.projectile_density_kg_m3, row.velocity_m_s, row.angle_deg * deg);
+      d = studies::critical_diameter(*candidate, out.projectile_density_kg_m3, row.velocity_m_s,
+                                     row.angle_deg * deg);
     } catch (const std::invalid_argument& e) {
       out.note = std::string("the rebuilt BLE fails at a study point: ") + e.what();
       return out;
@@ -149,7 +158,8 @@ StudyBle study_ble(const StudyInputs& study) {
     if (std::abs(d - *row.ble_diameter_m) > 1e-9 * std::abs(*row.ble_diameter_m)) {
       out.note = fmt::format(
           "the BLE rebuilt from study.json gives {:.6g} mm at {:g} km/s, {:g} deg, the study wrote "
-          "{:.6g} mm (the study's [study.ble] overrides are not all in study.json); only the study's "
+          "{:.6g} mm (the study's [study.ble] overrides are not all in study.json); only the "
+          "study's "
           "BLE points are drawn",
           d * 1e3, row.velocity_m_s * 1e-3, row.angle_deg, *row.ble_diameter_m * 1e3);
       return out;
@@ -157,14 +167,17 @@ StudyBle study_ble(const StudyInputs& study) {
     ++checked;
   }
   out.model = candidate;
-  const char* from = from_parameters ? "rebuilt from study.json's BLE parameters" : "rebuilt from study.json";
-  out.note = checked > 0 ? fmt::format("{}; matches the study's BLE diameter at all {} points", from, checked)
+  const char* from =
+      from_parameters ? "rebuilt from study.json's BLE parameters" : "rebuilt from study.json";
+  out.note = checked > 0 ? fmt::format("{}; matches the study's BLE diameter at all {} points",
+                                       from, checked)
                          : fmt::format("{} (no study point to check it against)", from);
   return out;
 }
 
-std::vector<std::pair<double, double>> sample_ble(const studies::BleModel& model, double projectile_density_kg_m3,
-                                                  double angle_rad, double v0_m_s, double v1_m_s, int n) {
+std::vector<std::pair<double, double>> sample_ble(const studies::BleModel& model,
+                                                  double projectile_density_kg_m3, double angle_rad,
+                                                  double v0_m_s, double v1_m_s, int n) {
   std::vector<std::pair<double, double>> out;
   for (int i = 0; i < n; ++i) {
     const double v = n == 1 ? v0_m_s : v0_m_s + (v1_m_s - v0_m_s) * i / (n - 1);

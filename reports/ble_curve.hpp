@@ -9,26 +9,25 @@
 // ble_diameter_m). When the check fails the dense curve is not drawn; the study's own BLE
 // points are, with a note saying why.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "geometry/case.hpp"
+#include "core/case.hpp"
 #include "reports/study_inputs.hpp"
 #include "studies/ble.hpp"
 
 namespace sphield::reports {
 
 struct StudyBle {
-  std::string name;                    // "whipple" | "stuffed_whipple" | "triple_wall" | ""
-  std::string label;                   // for legends: "Christiansen Whipple BLE"
-  std::string source;                  // study.json's ble.source
+  std::string name;    // "whipple" | "stuffed_whipple" | "triple_wall" | ""
+  std::string label;   // for legends: "Christiansen Whipple BLE"
+  std::string source;  // study.json's ble.source
   double projectile_density_kg_m3 = 0;
   std::optional<studies::BleModel> model;  // rebuilt and checked, else empty
-  std::string note;                    // why there is no model, or how it was checked
+  std::string note;                        // why there is no model, or how it was checked
 };
 
 /// The BLE of a study. Never throws.

@@ -1,12 +1,12 @@
 #include "reports/display.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <vector>
-
-#include <unistd.h>
 
 #include "reports/gnuplot.hpp"
 
@@ -30,11 +30,13 @@ std::string reexec_under_xvfb(int argc, char** argv) {
   if (display_available()) return "";
   if (running_under_report_xvfb()) return "xvfb-run started no X server (DISPLAY is still unset)";
   const auto xvfb_run = find_program("xvfb-run");
-  if (!xvfb_run) return "no X display (DISPLAY is unset) and no xvfb-run (Debian: apt-get install xvfb xauth)";
+  if (!xvfb_run)
+    return "no X display (DISPLAY is unset) and no xvfb-run (Debian: apt-get install xvfb xauth)";
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return "cannot find the running executable (/proc/self/exe) to restart it under xvfb-run";
-  std::vector<std::string> args = {xvfb_run->string(), "-a", "-s", "-screen 0 2560x1600x24", self.string()};
+  std::vector<std::string> args = {xvfb_run->string(), "-a", "-s", "-screen 0 2560x1600x24",
+                                   self.string()};
   for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
   std::vector<char*> pointers;
   for (auto& a : args) pointers.push_back(a.data());

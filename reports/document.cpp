@@ -9,10 +9,14 @@ void Document::heading(int level, std::string text, std::string anchor) {
 }
 void Document::paragraph(std::string text) { blocks.emplace_back(Paragraph{std::move(text)}); }
 void Document::notice(std::string text) { blocks.emplace_back(Notice{std::move(text)}); }
-void Document::bullets(std::vector<std::string> items) { blocks.emplace_back(BulletList{std::move(items)}); }
+void Document::bullets(std::vector<std::string> items) {
+  blocks.emplace_back(BulletList{std::move(items)});
+}
 void Document::table(Table t) { blocks.emplace_back(std::move(t)); }
 void Document::figure(Figure f) { blocks.emplace_back(std::move(f)); }
-void Document::preformatted(std::string text) { blocks.emplace_back(Preformatted{std::move(text)}); }
+void Document::preformatted(std::string text) {
+  blocks.emplace_back(Preformatted{std::move(text)});
+}
 
 std::vector<Figure> figures_of(const Document& document) {
   std::vector<Figure> out;

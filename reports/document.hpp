@@ -11,9 +11,9 @@
 namespace sphield::reports {
 
 struct Heading {
-  int level = 2;           // 1 = the title, 2 = section, 3 = subsection
+  int level = 2;  // 1 = the title, 2 = section, 3 = subsection
   std::string text;
-  std::string anchor;      // id for links; "" for none
+  std::string anchor;  // id for links; "" for none
 };
 
 struct Paragraph {
@@ -33,16 +33,16 @@ struct Table {
   std::string caption;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  std::vector<bool> numeric;   // per column: right-aligned; empty: all left
+  std::vector<bool> numeric;  // per column: right-aligned; empty: all left
 };
 
 /// A figure file written into the figures folder.
 struct Figure {
-  std::string id;              // unique in the document, also the file stem
+  std::string id;  // unique in the document, also the file stem
   std::string caption;
-  std::filesystem::path png;   // always present
-  std::filesystem::path svg;   // optional vector version (gnuplot plots)
-  int width = 0;               // pixel size of the PNG
+  std::filesystem::path png;  // always present
+  std::filesystem::path svg;  // optional vector version (gnuplot plots)
+  int width = 0;              // pixel size of the PNG
   int height = 0;
 };
 

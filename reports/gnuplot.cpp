@@ -1,12 +1,12 @@
 #include "reports/gnuplot.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <unistd.h>
 
 #include "studies/process.hpp"
 
@@ -38,7 +38,8 @@ void run_gnuplot(const fs::path& folder, const std::string& stem, const std::str
   // Absolute: gnuplot runs in the folder, and its log is opened after the change of directory.
   const fs::path directory = fs::absolute(folder);
   const auto gnuplot = find_program("gnuplot");
-  if (!gnuplot) throw std::runtime_error("gnuplot not found on PATH (Debian: apt-get install gnuplot-nox)");
+  if (!gnuplot)
+    throw std::runtime_error("gnuplot not found on PATH (Debian: apt-get install gnuplot-nox)");
   const fs::path script_file = directory / (stem + ".gp");
   {
     std::ofstream out(script_file);
@@ -59,8 +60,8 @@ void run_gnuplot(const fs::path& folder, const std::string& stem, const std::str
     std::ifstream in(log);
     std::string line;
     for (int i = 0; i < 3 && std::getline(in, line); ++i) first_lines += (i ? " / " : "") + line;
-    throw std::runtime_error(fmt::format("gnuplot {} on {} ({}): {}", result.describe(), script_file.string(),
-                                         log.string(), first_lines));
+    throw std::runtime_error(fmt::format("gnuplot {} on {} ({}): {}", result.describe(),
+                                         script_file.string(), log.string(), first_lines));
   }
   if (fs::file_size(log, ec) == 0) fs::remove(log, ec);  // keep only logs that say something
 }
@@ -68,7 +69,8 @@ void run_gnuplot(const fs::path& folder, const std::string& stem, const std::str
 void write_data_file(const fs::path& file, const std::vector<std::vector<double>>& rows) {
   std::ofstream out(file);
   for (const auto& row : rows) {
-    for (std::size_t i = 0; i < row.size(); ++i) out << (i ? " " : "") << fmt::format("{:.10g}", row[i]);
+    for (std::size_t i = 0; i < row.size(); ++i)
+      out << (i ? " " : "") << fmt::format("{:.10g}", row[i]);
     out << '\n';
   }
   if (!out) throw std::runtime_error("cannot write " + file.string());
@@ -80,7 +82,8 @@ std::string gnuplot_string(const std::string& text, bool enhanced_markup) {
     if (c == '\\' || c == '"') {
       out += '\\';
       out += c;
-    } else if (!enhanced_markup && (c == '^' || c == '_' || c == '@' || c == '&' || c == '~' || c == '{' || c == '}')) {
+    } else if (!enhanced_markup &&
+               (c == '^' || c == '_' || c == '@' || c == '&' || c == '~' || c == '{' || c == '}')) {
       out += "\\\\";
       out += c;
     } else if (c == '\n') {

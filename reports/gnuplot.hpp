@@ -16,11 +16,13 @@ namespace sphield::reports {
 
 /// Writes `script` to directory/<stem>.gp and runs gnuplot on it in `directory`. Throws
 /// std::runtime_error naming gnuplot's log when gnuplot is missing or fails.
-void run_gnuplot(const std::filesystem::path& directory, const std::string& stem, const std::string& script);
+void run_gnuplot(const std::filesystem::path& directory, const std::string& stem,
+                 const std::string& script);
 
 /// A data file for gnuplot: one row per entry, columns separated by spaces, numbers in full
 /// precision. Rows are vectors of equal length.
-void write_data_file(const std::filesystem::path& file, const std::vector<std::vector<double>>& rows);
+void write_data_file(const std::filesystem::path& file,
+                     const std::vector<std::vector<double>>& rows);
 
 /// A string as a gnuplot string literal (double quotes, with \ and " escaped). Enhanced-text
 /// markup characters (^ _ @ & ~ { }) are escaped too unless `enhanced_markup` is true.

@@ -1,13 +1,13 @@
 #include "reports/html_writer.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "reports/text_format.hpp"
 
@@ -23,7 +23,8 @@ std::optional<std::string> read_binary(const std::filesystem::path& file) {
   return s.str();
 }
 
-constexpr const char* style = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1250px;margin:1.5em auto;padding:0 1em;color:#1d1d1d;line-height:1.45}
+constexpr const char* style =
+    R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1250px;margin:1.5em auto;padding:0 1em;color:#1d1d1d;line-height:1.45}
 h1{border-bottom:2px solid #335;padding-bottom:.2em}h2{border-bottom:1px solid #bbb;margin-top:2em}
 table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.9em}
 th,td{border:1px solid #c8c8c8;padding:.25em .55em;vertical-align:top}th{background:#eef1f6}
@@ -44,14 +45,17 @@ std::string figure_html(const Figure& f, int number) {
   if (media.empty()) {
     auto png = read_binary(f.png);
     if (!png) {
-      return fmt::format("<div class=\"notice\">Figure {} ({}) is missing: {} could not be read.</div>\n",
-                         number, html_escape(f.caption), html_escape(f.png.string()));
+      return fmt::format(
+          "<div class=\"notice\">Figure {} ({}) is missing: {} could not be read.</div>\n", number,
+          html_escape(f.caption), html_escape(f.png.string()));
     }
-    media = fmt::format("<img src=\"data:image/png;base64,{}\" width=\"{}\" height=\"{}\" alt=\"{}\">",
-                        base64_encode(*png), f.width, f.height, html_escape(f.caption));
+    media =
+        fmt::format("<img src=\"data:image/png;base64,{}\" width=\"{}\" height=\"{}\" alt=\"{}\">",
+                    base64_encode(*png), f.width, f.height, html_escape(f.caption));
   }
-  return fmt::format("<figure id=\"{}\">\n{}\n<figcaption><b>Figure {}.</b> {}</figcaption>\n</figure>\n",
-                     html_escape(f.id), media, number, html_escape(f.caption));
+  return fmt::format(
+      "<figure id=\"{}\">\n{}\n<figcaption><b>Figure {}.</b> {}</figcaption>\n</figure>\n",
+      html_escape(f.id), media, number, html_escape(f.caption));
 }
 
 std::string table_html(const Table& t) {
@@ -81,7 +85,8 @@ std::string inline_svg(const std::string& svg_text, const std::string& prefix) {
   if (const auto root = text.find("<svg"); root != std::string::npos) text.erase(0, root);
   // Collect the ids.
   std::set<std::string> ids;
-  for (std::size_t pos = text.find("id="); pos != std::string::npos; pos = text.find("id=", pos + 3)) {
+  for (std::size_t pos = text.find("id="); pos != std::string::npos;
+       pos = text.find("id=", pos + 3)) {
     if (pos > 0 && text[pos - 1] != ' ' && text[pos - 1] != '\t' && text[pos - 1] != '\n') continue;
     if (pos + 3 >= text.size()) break;
     const char quote = text[pos + 3];
@@ -95,7 +100,8 @@ std::string inline_svg(const std::string& svg_text, const std::string& prefix) {
   for (std::size_t i = 0; i < text.size();) {
     // id='X' / id="X"
     if (text.compare(i, 3, "id=") == 0 && i + 3 < text.size() &&
-        (text[i + 3] == '\'' || text[i + 3] == '"') && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
+        (text[i + 3] == '\'' || text[i + 3] == '"') &&
+        (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
       const char quote = text[i + 3];
       const auto end = text.find(quote, i + 4);
       if (end != std::string::npos && ids.count(text.substr(i + 4, end - i - 4)) != 0) {
@@ -110,7 +116,9 @@ std::string inline_svg(const std::string& svg_text, const std::string& prefix) {
     // #X followed by a quote or ')'
     if (text[i] == '#') {
       std::size_t end = i + 1;
-      while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_' || text[end] == '-')) ++end;
+      while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) ||
+                                   text[end] == '_' || text[end] == '-'))
+        ++end;
       if (end < text.size() && (text[end] == '\'' || text[end] == '"' || text[end] == ')') &&
           ids.count(text.substr(i + 1, end - i - 1)) != 0) {
         out += "#" + prefix + "-" + text.substr(i + 1, end - i - 1);
@@ -129,13 +137,16 @@ std::string inline_svg(const std::string& svg_text, const std::string& prefix) {
 
 std::string to_html(const Document& document) {
   std::string out = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  out += "<title>" + html_escape(document.title) + "</title>\n<style>\n" + style + "</style>\n</head>\n<body>\n";
+  out += "<title>" + html_escape(document.title) + "</title>\n<style>\n" + style +
+         "</style>\n</head>\n<body>\n";
   out += "<h1>" + html_escape(document.title) + "</h1>\n";
   // Contents: the level-2 headings with anchors.
   std::string contents;
   for (const auto& block : document.blocks) {
-    if (const auto* h = std::get_if<Heading>(&block); h != nullptr && h->level == 2 && !h->anchor.empty()) {
-      contents += fmt::format("<li><a href=\"#{}\">{}</a></li>", html_escape(h->anchor), html_escape(h->text));
+    if (const auto* h = std::get_if<Heading>(&block);
+        h != nullptr && h->level == 2 && !h->anchor.empty()) {
+      contents += fmt::format("<li><a href=\"#{}\">{}</a></li>", html_escape(h->anchor),
+                              html_escape(h->text));
     }
   }
   if (!contents.empty()) out += "<nav><b>Contents</b><ul>" + contents + "</ul></nav>\n";

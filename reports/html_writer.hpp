@@ -3,6 +3,7 @@
 // with an SVG version (the gnuplot plots) is inlined as SVG, its element ids prefixed with the
 // figure's id so that several plots in one page do not share gnuplot's marker definitions.
 #include <string>
+
 #include "reports/document.hpp"
 
 namespace sphield::reports {

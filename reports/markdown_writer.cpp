@@ -1,8 +1,8 @@
 #include "reports/markdown_writer.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "reports/text_format.hpp"
 
@@ -50,8 +50,8 @@ std::string to_markdown(const Document& document, const std::filesystem::path& m
     } else if (const auto* f = std::get_if<Figure>(&block)) {
       ++figure_number;
       const std::string path = f->png.lexically_proximate(markdown_directory).generic_string();
-      out += fmt::format("![Figure {}]({})\n\n*Figure {}.* {}\n\n", figure_number, path, figure_number,
-                         markdown_escape(f->caption));
+      out += fmt::format("![Figure {}]({})\n\n*Figure {}.* {}\n\n", figure_number, path,
+                         figure_number, markdown_escape(f->caption));
     } else if (const auto* pre = std::get_if<Preformatted>(&block)) {
       out += "```\n" + pre->text + (pre->text.ends_with('\n') ? "" : "\n") + "```\n\n";
     }

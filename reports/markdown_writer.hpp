@@ -3,6 +3,7 @@
 // the figures folder by a path relative to the Markdown file.
 #include <filesystem>
 #include <string>
+
 #include "reports/document.hpp"
 
 namespace sphield::reports {

@@ -2,12 +2,13 @@
 
 #include <toml++/toml.h>
 
-#include "geometry/input_error.hpp"
-#include "geometry/toml_reader.hpp"
+#include "core/input_error.hpp"
+#include "core/toml_reader.hpp"
 
 namespace sphield::reports {
 
-MaterialRecord read_material_record(const std::filesystem::path& materials_dir, const std::string& name) {
+MaterialRecord read_material_record(const std::filesystem::path& materials_dir,
+                                    const std::string& name) {
   MaterialRecord record;
   record.name = name;
   record.file = materials_dir / (name + ".toml");
@@ -18,8 +19,8 @@ MaterialRecord read_material_record(const std::filesystem::path& materials_dir, 
   }
   toml::table root;
   try {
-    root = geometry::parse_toml_file(record.file);  // size and depth capped
-  } catch (const geometry::InputError& e) {
+    root = core::parse_toml_file(record.file);  // size and depth capped
+  } catch (const core::InputError& e) {
     record.error = e.what();
     return record;
   }
@@ -39,7 +40,8 @@ MaterialRecord read_material_record(const std::filesystem::path& materials_dir, 
   }
   for (const auto& [key, node] : root) {
     if (key.str() == "material") continue;
-    if (const toml::table* table = node.as_table()) record.sections.push_back(section_of(std::string(key.str()), *table));
+    if (const toml::table* table = node.as_table())
+      record.sections.push_back(section_of(std::string(key.str()), *table));
   }
   return record;
 }

@@ -8,18 +8,18 @@
 namespace sphield::reports {
 
 struct MaterialSection {
-  std::string section;   // "material", "eos", "elastic", ...
-  std::string source;    // the section's source ("" when none is given)
-  std::string notes;     // the section's notes ("" when none)
+  std::string section;  // "material", "eos", "elastic", ...
+  std::string source;   // the section's source ("" when none is given)
+  std::string notes;    // the section's notes ("" when none)
 };
 
 struct MaterialRecord {
   std::string name;
   std::filesystem::path file;
-  std::string model;     // [material].model
-  std::string density;   // [material].density as written ("2703 kg/m^3")
+  std::string model;                      // [material].model
+  std::string density;                    // [material].density as written ("2703 kg/m^3")
   std::vector<MaterialSection> sections;  // [material] first, then in file order
-  std::string error;     // why the file could not be read ("" when it was)
+  std::string error;                      // why the file could not be read ("" when it was)
 };
 
 /// Reads materials_dir/<name>.toml. Never throws: a missing or unparsable file gives a record

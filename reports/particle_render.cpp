@@ -1,16 +1,11 @@
 #include "reports/particle_render.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <stdexcept>
-
 #include <fmt/format.h>
-
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCoordinate.h>
 #include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
@@ -18,11 +13,10 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkCoordinate.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyDataMapper2D.h>
-#include <vtkProperty2D.h>
 #include <vtkProperty.h>
+#include <vtkProperty2D.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
@@ -33,16 +27,21 @@
 #include <vtkVariant.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
 namespace sphield::reports {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int strip_width_px = 250;   // colour bars
+constexpr int strip_width_px = 250;  // colour bars
 constexpr int title_height_px = 56;
-constexpr int gap_px = 6;             // between panels
-constexpr double panel_grey = 0.86;   // window background between panels
+constexpr int gap_px = 6;            // between panels
+constexpr double panel_grey = 0.86;  // window background between panels
 
 double clamp01(double t) { return std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0); }
 
@@ -64,7 +63,8 @@ vtkSmartPointer<vtkLookupTable> lookup_table(const ColourScale& scale) {
     for (vtkIdType k = 0; k < n; ++k) {
       const auto& rgb = cat.colours.at(static_cast<std::size_t>(k));
       lut->SetTableValue(k, rgb[0], rgb[1], rgb[2], 1.0);
-      lut->SetAnnotation(vtkVariant(static_cast<double>(k)), cat.labels[static_cast<std::size_t>(k)]);
+      lut->SetAnnotation(vtkVariant(static_cast<double>(k)),
+                         cat.labels[static_cast<std::size_t>(k)]);
     }
     lut->SetTableRange(0, static_cast<double>(std::max<vtkIdType>(n - 1, 1)));
     lut->IndexedLookupOn();
@@ -79,7 +79,8 @@ vtkSmartPointer<vtkLookupTable> lookup_table(const ColourScale& scale) {
   } else {
     const auto& cat = std::get<CategoricalScale>(scale);
     for (std::size_t k = 0; k < cat.labels.size(); ++k) {
-      lut->SetTableValue(static_cast<vtkIdType>(k), cat.colours[k][0], cat.colours[k][1], cat.colours[k][2], 1.0);
+      lut->SetTableValue(static_cast<vtkIdType>(k), cat.colours[k][0], cat.colours[k][1],
+                         cat.colours[k][2], 1.0);
     }
   }
   return lut;
@@ -200,12 +201,14 @@ void add_panel(vtkRenderWindow* window, const PanelFigure& figure, const Panel& 
   // Scale bar, bottom left.
   const double bar = scale_bar_length(2 * half_w);
   const double bx = cx - half_w + 24 * metres_per_px, by = cy - half_h + 22 * metres_per_px;
-  renderer->AddActor(lines_actor({{bx, by, 0, bx + bar, by, 0},
-                                  {bx, by - 5 * metres_per_px, 0, bx, by + 5 * metres_per_px, 0},
-                                  {bx + bar, by - 5 * metres_per_px, 0, bx + bar, by + 5 * metres_per_px, 0}},
-                                 0.02, {0, 0, 0}, 2.5));
+  renderer->AddActor(
+      lines_actor({{bx, by, 0, bx + bar, by, 0},
+                   {bx, by - 5 * metres_per_px, 0, bx, by + 5 * metres_per_px, 0},
+                   {bx + bar, by - 5 * metres_per_px, 0, bx + bar, by + 5 * metres_per_px, 0}},
+                  0.02, {0, 0, 0}, 2.5));
   vtkNew<vtkTextActor> bar_label;
-  bar_label->SetInput(bar >= 1e-3 ? fmt::format("{:g} mm", bar * 1e3).c_str() : fmt::format("{:g} µm", bar * 1e6).c_str());
+  bar_label->SetInput(bar >= 1e-3 ? fmt::format("{:g} mm", bar * 1e3).c_str()
+                                  : fmt::format("{:g} µm", bar * 1e6).c_str());
   style_text(bar_label->GetTextProperty(), 16, false);
   bar_label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
   bar_label->SetPosition(bx, by + 8 * metres_per_px);
@@ -333,8 +336,10 @@ std::vector<std::array<double, 4>> grid_viewports(int rows, int columns, int cou
   std::vector<std::array<double, 4>> out;
   for (int k = 0; k < count; ++k) {
     const int row = k / columns, column = k % columns;
-    const double x0 = static_cast<double>(column) / columns, x1 = static_cast<double>(column + 1) / columns;
-    const double y1 = 1.0 - static_cast<double>(row) / rows, y0 = 1.0 - static_cast<double>(row + 1) / rows;
+    const double x0 = static_cast<double>(column) / columns,
+                 x1 = static_cast<double>(column + 1) / columns;
+    const double y1 = 1.0 - static_cast<double>(row) / rows,
+                 y0 = 1.0 - static_cast<double>(row + 1) / rows;
     out.push_back({x0, y0, x1, y1});
   }
   return out;
@@ -363,9 +368,12 @@ std::array<double, 3> colour_of(ColourMap map, double t) {
   // material at rest is blue rather than near-black.
   t = 0.1 + 0.9 * t;
   const double t2 = t * t, t3 = t2 * t, t4 = t2 * t2, t5 = t4 * t;
-  const double r = 0.13572138 + 4.61539260 * t - 42.66032258 * t2 + 132.13108234 * t3 - 152.94239396 * t4 + 59.28637943 * t5;
-  const double g = 0.09140261 + 2.19418839 * t + 4.84296658 * t2 - 14.18503333 * t3 + 4.27729857 * t4 + 2.82956604 * t5;
-  const double b = 0.10667330 + 12.64194608 * t - 60.58204836 * t2 + 110.36276771 * t3 - 89.90310912 * t4 + 27.34824973 * t5;
+  const double r = 0.13572138 + 4.61539260 * t - 42.66032258 * t2 + 132.13108234 * t3 -
+                   152.94239396 * t4 + 59.28637943 * t5;
+  const double g = 0.09140261 + 2.19418839 * t + 4.84296658 * t2 - 14.18503333 * t3 +
+                   4.27729857 * t4 + 2.82956604 * t5;
+  const double b = 0.10667330 + 12.64194608 * t - 60.58204836 * t2 + 110.36276771 * t3 -
+                   89.90310912 * t4 + 27.34824973 * t5;
   return {clamp01(r), clamp01(g), clamp01(b)};
 }
 
@@ -381,7 +389,8 @@ double scale_bar_length(double span_m) {
 void render_panel_figure(const PanelFigure& figure, const fs::path& png) {
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0') {
-    throw std::runtime_error("no X display for VTK rendering (DISPLAY is unset; run under xvfb-run -a)");
+    throw std::runtime_error(
+        "no X display for VTK rendering (DISPLAY is unset; run under xvfb-run -a)");
   }
   if (figure.scales.empty()) throw std::runtime_error("a particle figure needs a colour scale");
   std::vector<vtkSmartPointer<vtkLookupTable>> tables;

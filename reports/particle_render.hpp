@@ -22,7 +22,7 @@ namespace sphield::reports {
 enum class ColourMap { turbo, viridis };
 
 struct ContinuousScale {
-  std::string title;          // with its unit: "|v| (km/s)"
+  std::string title;  // with its unit: "|v| (km/s)"
   double min = 0;
   double max = 1;
   ColourMap map = ColourMap::turbo;
@@ -30,8 +30,8 @@ struct ContinuousScale {
 
 struct CategoricalScale {
   std::string title;
-  std::vector<std::string> labels;                // value k is labels[k]
-  std::vector<std::array<double, 3>> colours;     // RGB in [0, 1]
+  std::vector<std::string> labels;             // value k is labels[k]
+  std::vector<std::array<double, 3>> colours;  // RGB in [0, 1]
 };
 
 using ColourScale = std::variant<ContinuousScale, CategoricalScale>;
@@ -39,12 +39,12 @@ using ColourScale = std::variant<ContinuousScale, CategoricalScale>;
 struct Panel {
   std::string title;
   ScenePoints points;
-  double particle_size_m = 0;         // drawn diameter of a particle (the spacing)
+  double particle_size_m = 0;  // drawn diameter of a particle (the spacing)
   ViewBox view;
   std::vector<Rect> outlines;
-  std::size_t scale = 0;              // index into PanelFigure::scales
+  std::size_t scale = 0;                       // index into PanelFigure::scales
   std::array<double, 4> viewport{0, 0, 1, 1};  // x0, y0, x1, y1 within the panel area (0..1)
-  std::string axis_note;              // e.g. "impact →", drawn at the bottom right
+  std::string axis_note;                       // e.g. "impact →", drawn at the bottom right
 };
 
 struct PanelFigure {

@@ -9,14 +9,15 @@
 
 namespace sphield::reports {
 
-using geometry::Dimension;
-using geometry::ParticleSet;
+using core::Dimension;
+using core::ParticleSet;
 
 namespace {
 
 /// (axial, signed lateral) of a particle in the figure's section, or false when a 3-D particle
 /// is outside the slice.
-bool section_coordinates(const ParticleSet& p, std::size_t i, double spacing, double& axial, double& lateral) {
+bool section_coordinates(const ParticleSet& p, std::size_t i, double spacing, double& axial,
+                         double& lateral) {
   const auto& x = p.position[i];
   switch (p.dimension) {
     case Dimension::planar:
@@ -95,7 +96,8 @@ SceneGeometry scene_geometry(const postproc::ShieldFrame& frame, const ParticleS
 }
 
 ViewBox whole_view(const SceneGeometry& g, Orientation o) {
-  double a0 = g.projectile_axial_min_m, a1 = g.projectile_axial_max_m, half = g.projectile_lateral_max_m;
+  double a0 = g.projectile_axial_min_m, a1 = g.projectile_axial_max_m,
+         half = g.projectile_lateral_max_m;
   for (const auto& l : g.frame.layers) {
     a0 = std::min(a0, l.front_m);
     a1 = std::max(a1, l.rear_m);
@@ -127,7 +129,8 @@ ViewBox layer_view(const SceneGeometry& g, std::size_t layer, Orientation o) {
 std::vector<Rect> layer_outlines(const SceneGeometry& g, Orientation o) {
   std::vector<Rect> out;
   for (const auto& l : g.frame.layers) {
-    const double lateral0 = g.mirrored || g.frame.dimension == Dimension::planar ? -l.half_width_m : 0.0;
+    const double lateral0 =
+        g.mirrored || g.frame.dimension == Dimension::planar ? -l.half_width_m : 0.0;
     const ViewBox b = oriented(o, l.front_m, l.rear_m, lateral0, l.half_width_m);
     out.push_back({b.x0, b.y0, b.x1, b.y1});
   }
@@ -157,15 +160,18 @@ std::vector<DamageState> damage_states(const ParticleSet& p, double damage_thres
   return states;
 }
 
-ScenePoints state_points(const ParticleSet& p, const SceneGeometry& g, Orientation o, double damage_threshold,
-                         StateCounts* counts) {
+ScenePoints state_points(const ParticleSet& p, const SceneGeometry& g, Orientation o,
+                         double damage_threshold, StateCounts* counts) {
   const auto states = damage_states(p, damage_threshold);
   if (counts != nullptr) {
     *counts = {};
     for (auto s : states) {
-      if (s == DamageState::failed) ++counts->failed;
-      else if (s == DamageState::damaged) ++counts->damaged;
-      else ++counts->intact;
+      if (s == DamageState::failed)
+        ++counts->failed;
+      else if (s == DamageState::damaged)
+        ++counts->damaged;
+      else
+        ++counts->intact;
     }
   }
   return collect(p, g, o, [&](std::size_t i, double& value, double& depth) {
@@ -175,13 +181,14 @@ ScenePoints state_points(const ParticleSet& p, const SceneGeometry& g, Orientati
   });
 }
 
-ScenePoints field_points(const ParticleSet& p, const SceneGeometry& g, Orientation o, const std::string& field,
-                         const std::vector<int>& bodies) {
+ScenePoints field_points(const ParticleSet& p, const SceneGeometry& g, Orientation o,
+                         const std::string& field, const std::vector<int>& bodies) {
   const auto it = p.scalars.find(field);
   if (it == p.scalars.end() || it->second.size() != p.size()) return {};
   const auto& values = it->second;
   return collect(p, g, o, [&](std::size_t i, double& value, double& depth) {
-    if (!bodies.empty() && std::find(bodies.begin(), bodies.end(), p.body[i]) == bodies.end()) return false;
+    if (!bodies.empty() && std::find(bodies.begin(), bodies.end(), p.body[i]) == bodies.end())
+      return false;
     value = std::abs(values[i]);
     depth = 1e-4 * value;
     return true;

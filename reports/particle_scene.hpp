@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "geometry/particle_set.hpp"
+#include "core/particle_set.hpp"
 #include "postproc/shield_frame.hpp"
 
 namespace sphield::reports {
@@ -41,17 +41,19 @@ struct ScenePoints {
 /// projectile starts, from the first snapshot.
 struct SceneGeometry {
   postproc::ShieldFrame frame;
-  bool mirrored = false;          // the lateral axis is shown on both sides of the axis
+  bool mirrored = false;  // the lateral axis is shown on both sides of the axis
   double projectile_axial_min_m = 0;
   double projectile_axial_max_m = 0;
   double projectile_lateral_max_m = 0;
 };
-[[nodiscard]] SceneGeometry scene_geometry(const postproc::ShieldFrame& frame, const geometry::ParticleSet& first);
+[[nodiscard]] SceneGeometry scene_geometry(const postproc::ShieldFrame& frame,
+                                           const core::ParticleSet& first);
 
 /// The whole shield and the projectile's start, with a margin, behind the rear wall a tenth of
 /// the shield's depth more (spall and perforation debris), and room above and below for the
 /// panel's title and scale bar.
-[[nodiscard]] ViewBox whole_view(const SceneGeometry& g, Orientation o = Orientation::axial_horizontal);
+[[nodiscard]] ViewBox whole_view(const SceneGeometry& g,
+                                 Orientation o = Orientation::axial_horizontal);
 /// One layer and one thickness (at least 2 mm) in front of and behind it, its full width.
 [[nodiscard]] ViewBox layer_view(const SceneGeometry& g, std::size_t layer,
                                  Orientation o = Orientation::lateral_horizontal);
@@ -59,7 +61,8 @@ struct SceneGeometry {
 [[nodiscard]] std::vector<Rect> layer_outlines(const SceneGeometry& g, Orientation o);
 
 /// |v| in km/s.
-[[nodiscard]] ScenePoints speed_points(const geometry::ParticleSet& p, const SceneGeometry& g, Orientation o);
+[[nodiscard]] ScenePoints speed_points(const core::ParticleSet& p, const SceneGeometry& g,
+                                       Orientation o);
 
 /// Damage state of a particle, as the post-processor defines it (postproc/particle_state.hpp):
 /// failed (the failed flag, seed eq. 8), damaged (damage >= threshold, not failed), intact.
@@ -70,14 +73,17 @@ struct StateCounts {
 };
 /// Values 0, 1, 2 (DamageState); failed drawn above damaged above intact. counts: per particle
 /// of the snapshot (not per drawn copy), all bodies.
-[[nodiscard]] ScenePoints state_points(const geometry::ParticleSet& p, const SceneGeometry& g, Orientation o,
-                                       double damage_threshold, StateCounts* counts = nullptr);
-[[nodiscard]] std::vector<DamageState> damage_states(const geometry::ParticleSet& p, double damage_threshold);
+[[nodiscard]] ScenePoints state_points(const core::ParticleSet& p, const SceneGeometry& g,
+                                       Orientation o, double damage_threshold,
+                                       StateCounts* counts = nullptr);
+[[nodiscard]] std::vector<DamageState> damage_states(const core::ParticleSet& p,
+                                                     double damage_threshold);
 
 /// |field| of the particles of the given bodies (all bodies when empty); particles without the
 /// field are left out.
-[[nodiscard]] ScenePoints field_points(const geometry::ParticleSet& p, const SceneGeometry& g, Orientation o,
-                                       const std::string& field, const std::vector<int>& bodies = {});
+[[nodiscard]] ScenePoints field_points(const core::ParticleSet& p, const SceneGeometry& g,
+                                       Orientation o, const std::string& field,
+                                       const std::vector<int>& bodies = {});
 
 /// The largest value, 0 when empty.
 [[nodiscard]] double max_value(const ScenePoints& points);

@@ -1,9 +1,9 @@
 #include "reports/plots.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "reports/gnuplot.hpp"
 
@@ -18,22 +18,27 @@ constexpr const char* series_colours[] = {"#1f5fbf", "#2a9d3a", "#7b3fb0", "#c03
 
 /// The preamble and the two outputs: the plot commands are given once and drawn to PNG, then
 /// replotted to SVG.
-std::string two_outputs(const std::string& id, FigureSize size, const std::string& setup, const std::string& plot) {
+std::string two_outputs(const std::string& id, FigureSize size, const std::string& setup,
+                        const std::string& plot) {
   std::string s;
-  s += fmt::format("set terminal pngcairo size {},{} enhanced font \"{}\" linewidth 1.2\n", size.width, size.height, font);
+  s += fmt::format("set terminal pngcairo size {},{} enhanced font \"{}\" linewidth 1.2\n",
+                   size.width, size.height, font);
   s += fmt::format("set output \"{}.png\"\n", id);
   s += "set encoding utf8\n";
   s += setup;
   s += plot;
   s += "unset output\n";
-  s += fmt::format("set terminal svg size {},{} dynamic enhanced font \"{}\" linewidth 1.2 background \"white\"\n",
-                   size.width, size.height, font);
+  s += fmt::format(
+      "set terminal svg size {},{} dynamic enhanced font \"{}\" linewidth 1.2 background "
+      "\"white\"\n",
+      size.width, size.height, font);
   s += fmt::format("set output \"{}.svg\"\n", id);
   s += "replot\nunset output\n";
   return s;
 }
 
-Figure figure_files(const fs::path& directory, const std::string& id, const std::string& caption, FigureSize size) {
+Figure figure_files(const fs::path& directory, const std::string& id, const std::string& caption,
+                    FigureSize size) {
   Figure f;
   f.id = id;
   f.caption = caption;
@@ -46,8 +51,8 @@ Figure figure_files(const fs::path& directory, const std::string& id, const std:
 
 }  // namespace
 
-Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& directory, const std::string& id,
-                            const std::string& caption) {
+Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& directory,
+                            const std::string& id, const std::string& caption) {
   std::vector<std::string> items;
   double v_min = 1e300, v_max = -1e300, d_max = 0;
   auto extend = [&](double v) {
@@ -64,7 +69,8 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
       extend(p.velocity_m_s * 1e-3);  // every point of the study, with a result or not
       if (p.critical_diameter_m) {
         const double d = *p.critical_diameter_m * 1e3;
-        bracketed.push_back({p.velocity_m_s * 1e-3, d, p.lower_m.value_or(*p.critical_diameter_m) * 1e3,
+        bracketed.push_back({p.velocity_m_s * 1e-3, d,
+                             p.lower_m.value_or(*p.critical_diameter_m) * 1e3,
                              p.upper_m.value_or(*p.critical_diameter_m) * 1e3});
         d_max = std::max(d_max, bracketed.back()[3]);
       } else if (p.lower_m || p.upper_m) {
@@ -78,9 +84,10 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
       for (const auto& [v, d] : series.ble) ble.push_back({v * 1e-3, d * 1e3});
       const std::string file = fmt::format("{}_ble_{}.dat", id, k);
       write_data_file(directory / file, ble);
-      items.push_back(fmt::format("\"{}\" using 1:2 with {} lw 2.5 dt (10,6) lc rgb \"#d62728\" title {}", file,
-                                  series.ble_dense ? "lines" : "linespoints pt 4 ps 1.3",
-                                  gnuplot_string(plot.ble_label + angle + (series.ble_dense ? "" : " (study points)"))));
+      items.push_back(fmt::format(
+          "\"{}\" using 1:2 with {} lw 2.5 dt (10,6) lc rgb \"#d62728\" title {}", file,
+          series.ble_dense ? "lines" : "linespoints pt 4 ps 1.3",
+          gnuplot_string(plot.ble_label + angle + (series.ble_dense ? "" : " (study points)"))));
       if (!series.ble_dense) {
         for (const auto& [v, d] : series.ble) extend(v * 1e-3);
       }
@@ -88,24 +95,26 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
     if (!bracketed.empty()) {
       const std::string file = fmt::format("{}_curve_{}.dat", id, k);
       write_data_file(directory / file, bracketed);
-      items.push_back(fmt::format("\"{}\" using 1:2:3:4 with yerrorlines lw 2.5 pt 7 ps 1.6 lc rgb \"{}\" title {}", file,
-                                  colour, gnuplot_string("sphield critical diameter (bisection bracket)" + angle)));
+      items.push_back(fmt::format(
+          "\"{}\" using 1:2:3:4 with yerrorlines lw 2.5 pt 7 ps 1.6 lc rgb \"{}\" title {}", file,
+          colour, gnuplot_string("sphield critical diameter (bisection bracket)" + angle)));
     }
     // A point with one bound only: the critical diameter lies above the largest diameter that
     // held (no failure found yet) or below the smallest that failed.
-    auto bound_items = [&](const std::vector<std::vector<double>>& rows, const char* stem, int point_type,
-                           const std::string& title) {
+    auto bound_items = [&](const std::vector<std::vector<double>>& rows, const char* stem,
+                           int point_type, const std::string& title) {
       if (rows.empty()) return;
       const std::string file = fmt::format("{}_{}_{}.dat", id, stem, k);
       write_data_file(directory / file, rows);
-      items.push_back(fmt::format("\"{}\" using 1:2 with points pt {} ps 2.0 lc rgb \"{}\" title {}", file, point_type,
-                                  colour, gnuplot_string(title + angle)));
+      items.push_back(
+          fmt::format("\"{}\" using 1:2 with points pt {} ps 2.0 lc rgb \"{}\" title {}", file,
+                      point_type, colour, gnuplot_string(title + angle)));
     };
     bound_items(above, "above", 9, "critical diameter above (largest held, no failure yet)");
     bound_items(below, "below", 11, "critical diameter below (smallest failed, no hold yet)");
   }
-  auto markers = [&](const std::vector<ShotMarker>& list, bool perforated, const std::string& stem, const std::string& style,
-                     const std::string& title) {
+  auto markers = [&](const std::vector<ShotMarker>& list, bool perforated, const std::string& stem,
+                     const std::string& style, const std::string& title) {
     std::vector<std::vector<double>> rows;
     for (const auto& m : list) {
       if (m.perforated == perforated) rows.push_back({m.velocity_m_s * 1e-3, m.diameter_m * 1e3});
@@ -117,10 +126,13 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
     }
     const std::string file = fmt::format("{}_{}.dat", id, stem);
     write_data_file(directory / file, rows);
-    items.push_back(fmt::format("\"{}\" using 1:2 with points {} title {}", file, style, gnuplot_string(title)));
+    items.push_back(fmt::format("\"{}\" using 1:2 with points {} title {}", file, style,
+                                gnuplot_string(title)));
   };
-  markers(plot.runs, true, "runs_perforated", "pt 2 ps 1.2 lw 1.5 lc rgb \"#555555\"", "runs: rear wall failed");
-  markers(plot.runs, false, "runs_held", "pt 6 ps 1.2 lw 1.5 lc rgb \"#555555\"", "runs: rear wall held");
+  markers(plot.runs, true, "runs_perforated", "pt 2 ps 1.2 lw 1.5 lc rgb \"#555555\"",
+          "runs: rear wall failed");
+  markers(plot.runs, false, "runs_held", "pt 6 ps 1.2 lw 1.5 lc rgb \"#555555\"",
+          "runs: rear wall held");
   if (!plot.failed_runs.empty()) {
     std::vector<std::vector<double>> rows;
     for (const auto& [v, d] : plot.failed_runs) {
@@ -130,12 +142,17 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
     }
     const std::string file = fmt::format("{}_runs_failed.dat", id);
     write_data_file(directory / file, rows);
-    items.push_back(fmt::format("\"{}\" using 1:2 with points pt 3 ps 1.6 lw 1.5 lc rgb \"#e08080\" title "
-                                "\"runs without a verdict (run failed or inconclusive)\"", file));
+    items.push_back(
+        fmt::format("\"{}\" using 1:2 with points pt 3 ps 1.6 lw 1.5 lc rgb \"#e08080\" title "
+                    "\"runs without a verdict (run failed or inconclusive)\"",
+                    file));
   }
-  markers(plot.shots, true, "shots_perforated", "pt 13 ps 2.2 lc rgb \"#000000\"", "tests: perforated");
-  markers(plot.shots, false, "shots_held", "pt 12 ps 2.2 lw 1.5 lc rgb \"#000000\"", "tests: not perforated");
-  if (items.empty()) throw std::runtime_error("nothing to draw: no curve point, BLE point, run or shot");
+  markers(plot.shots, true, "shots_perforated", "pt 13 ps 2.2 lc rgb \"#000000\"",
+          "tests: perforated");
+  markers(plot.shots, false, "shots_held", "pt 12 ps 2.2 lw 1.5 lc rgb \"#000000\"",
+          "tests: not perforated");
+  if (items.empty())
+    throw std::runtime_error("nothing to draw: no curve point, BLE point, run or shot");
 
   std::string setup;
   setup += "set title " + gnuplot_string(plot.title) + "\n";
@@ -151,14 +168,19 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
     }
   }
   setup += "set grid lc rgb \"#d0d0d0\"\nset key top left opaque box samplen 3 spacing 1.1\n";
-  const bool any_point = std::any_of(plot.series.begin(), plot.series.end(), [](const CurveSeries& s) {
-    return std::any_of(s.points.begin(), s.points.end(), [](const CurvePointPlot& p) { return p.critical_diameter_m.has_value(); });
-  });
+  const bool any_point =
+      std::any_of(plot.series.begin(), plot.series.end(), [](const CurveSeries& s) {
+        return std::any_of(s.points.begin(), s.points.end(), [](const CurvePointPlot& p) {
+          return p.critical_diameter_m.has_value();
+        });
+      });
   if (!any_point) {
-    setup += "set label 10 \"no simulated critical diameter yet\" at graph 0.5, graph 0.5 center "
-             "font \",20\" tc rgb \"#a0a0a0\"\n";
+    setup +=
+        "set label 10 \"no simulated critical diameter yet\" at graph 0.5, graph 0.5 center "
+        "font \",20\" tc rgb \"#a0a0a0\"\n";
   }
-  setup += fmt::format("set xrange [{:g}:{:g}]\nset yrange [0:{:g}]\n", x0, x1, d_max > 0 ? 1.6 * d_max : 1.0);
+  setup += fmt::format("set xrange [{:g}:{:g}]\nset yrange [0:{:g}]\n", x0, x1,
+                       d_max > 0 ? 1.6 * d_max : 1.0);
   std::string command = "plot ";
   for (std::size_t i = 0; i < items.size(); ++i) command += (i ? ", \\\n     " : "") + items[i];
   command += "\n";
@@ -171,8 +193,8 @@ Figure plot_damage_map(const DamageMapPlot& plot, const fs::path& directory, con
   if (plot.rows.empty()) throw std::runtime_error("the damage map has no bins");
   std::vector<std::vector<double>> rows;
   for (const auto& r : plot.rows) {
-    rows.push_back({0.5 * (r.lateral_min_m + r.lateral_max_m) * 1e3, r.failed_fraction, r.damaged_fraction,
-                    r.mean_damage, r.max_damage});
+    rows.push_back({0.5 * (r.lateral_min_m + r.lateral_max_m) * 1e3, r.failed_fraction,
+                    r.damaged_fraction, r.mean_damage, r.max_damage});
   }
   write_data_file(directory / (id + ".dat"), rows);
   std::string setup;
@@ -184,34 +206,50 @@ Figure plot_damage_map(const DamageMapPlot& plot, const fs::path& directory, con
   const std::string data = "\"" + id + ".dat\"";
   // Failed mass filled, broken mass (failed or damaged) as its outline above it, so the two
   // never blend into a colour the key does not show.
-  std::string command = "plot " + data + " using 1:2 with fillsteps lc rgb \"#1f4fd1\" title \"failed (limiting dissipation, eq. 8)\", \\\n";
-  command += "     " + data + " using 1:3 with steps lw 2.5 lc rgb \"#ff8c00\" title " +
-             gnuplot_string(fmt::format("broken (failed or damage ≥ {:g})", plot.damage_threshold)) + ", \\\n";
-  command += "     " + data + " using 1:4 with lines lw 2.5 lc rgb \"#222222\" title \"mean damage\", \\\n";
-  command += "     " + data + " using 1:5 with lines lw 1.5 dt 2 lc rgb \"#c0392b\" title \"max damage\"\n";
+  std::string command = "plot " + data +
+                        " using 1:2 with fillsteps lc rgb \"#1f4fd1\" title \"failed (limiting "
+                        "dissipation, eq. 8)\", \\\n";
+  command +=
+      "     " + data + " using 1:3 with steps lw 2.5 lc rgb \"#ff8c00\" title " +
+      gnuplot_string(fmt::format("broken (failed or damage ≥ {:g})", plot.damage_threshold)) +
+      ", \\\n";
+  command += "     " + data +
+             " using 1:4 with lines lw 2.5 lc rgb \"#222222\" title \"mean damage\", \\\n";
+  command += "     " + data +
+             " using 1:5 with lines lw 1.5 dt 2 lc rgb \"#c0392b\" title \"max damage\"\n";
   run_gnuplot(directory, id, two_outputs(id, damage_map_size, setup, command));
   return figure_files(directory, id, caption, damage_map_size);
 }
 
-Figure plot_history(const HistoryPlot& plot, const fs::path& directory, const std::string& id, const std::string& caption) {
+Figure plot_history(const HistoryPlot& plot, const fs::path& directory, const std::string& id,
+                    const std::string& caption) {
   if (plot.points.empty()) throw std::runtime_error("the history has no points");
   std::vector<std::vector<double>> rows;
-  for (const auto& p : plot.points) rows.push_back({p.time_s * 1e6, p.deflection_m * 1e3, p.failed_fraction * 100});
+  for (const auto& p : plot.points)
+    rows.push_back({p.time_s * 1e6, p.deflection_m * 1e3, p.failed_fraction * 100});
   write_data_file(directory / (id + ".dat"), rows);
   std::string setup;
   setup += "set title " + gnuplot_string(plot.title) + "\n";
   setup += "set xlabel \"time (µs)\"\nset ylabel \"rear-face deflection (mm)\"\n";
   setup += "set y2label \"rear wall failed (% of mass)\"\nset ytics nomirror\nset y2tics\n";
-  setup += "set yrange [0:*]\nset y2range [0:*]\nset grid lc rgb \"#d0d0d0\"\nset key top left box opaque\n";
+  setup +=
+      "set yrange [0:*]\nset y2range [0:*]\nset grid lc rgb \"#d0d0d0\"\nset key top left box "
+      "opaque\n";
   if (plot.failure_time_s) {
-    setup += fmt::format("set arrow 1 from {0:g}, graph 0 to {0:g}, graph 1 nohead lw 2 dt 3 lc rgb \"#c0392b\"\n",
-                         *plot.failure_time_s * 1e6);
-    setup += fmt::format("set label 1 \"first failure\" at {:g}, graph 0.93 offset 0.5,0 tc rgb \"#c0392b\"\n",
-                         *plot.failure_time_s * 1e6);
+    setup += fmt::format(
+        "set arrow 1 from {0:g}, graph 0 to {0:g}, graph 1 nohead lw 2 dt 3 lc rgb \"#c0392b\"\n",
+        *plot.failure_time_s * 1e6);
+    setup += fmt::format(
+        "set label 1 \"first failure\" at {:g}, graph 0.93 offset 0.5,0 tc rgb \"#c0392b\"\n",
+        *plot.failure_time_s * 1e6);
   }
   const std::string data = "\"" + id + ".dat\"";
-  std::string command = "plot " + data + " using 1:2 axes x1y1 with linespoints lw 2.5 pt 7 ps 0.8 lc rgb \"#1f5fbf\" title \"max rear-face deflection\", \\\n";
-  command += "     " + data + " using 1:3 axes x1y2 with linespoints lw 2.5 pt 5 ps 0.8 lc rgb \"#ff7f0e\" title \"rear wall failed fraction\"\n";
+  std::string command = "plot " + data +
+                        " using 1:2 axes x1y1 with linespoints lw 2.5 pt 7 ps 0.8 lc rgb "
+                        "\"#1f5fbf\" title \"max rear-face deflection\", \\\n";
+  command += "     " + data +
+             " using 1:3 axes x1y2 with linespoints lw 2.5 pt 5 ps 0.8 lc rgb \"#ff7f0e\" title "
+             "\"rear wall failed fraction\"\n";
   run_gnuplot(directory, id, two_outputs(id, history_size, setup, command));
   return figure_files(directory, id, caption, history_size);
 }
@@ -233,19 +271,24 @@ Figure plot_validation(const ValidationPlot& plot, const fs::path& directory, co
     const char* title;
   };
   const Class classes[] = {
-      {"p_right", true, true, "pt 9 ps 2.0 lc rgb \"#2a9d3a\"", "test perforated, simulation right"},
-      {"p_wrong", true, false, "pt 9 ps 2.0 lc rgb \"#c0392b\"", "test perforated, simulation wrong"},
+      {"p_right", true, true, "pt 9 ps 2.0 lc rgb \"#2a9d3a\"",
+       "test perforated, simulation right"},
+      {"p_wrong", true, false, "pt 9 ps 2.0 lc rgb \"#c0392b\"",
+       "test perforated, simulation wrong"},
       {"np_right", false, true, "pt 11 ps 2.0 lc rgb \"#2a9d3a\"", "test held, simulation right"},
       {"np_wrong", false, false, "pt 11 ps 2.0 lc rgb \"#c0392b\"", "test held, simulation wrong"},
-      {"p_none", true, std::nullopt, "pt 8 ps 2.0 lw 1.5 lc rgb \"#888888\"", "test perforated, no simulated verdict"},
-      {"np_none", false, std::nullopt, "pt 10 ps 2.0 lw 1.5 lc rgb \"#888888\"", "test held, no simulated verdict"},
+      {"p_none", true, std::nullopt, "pt 8 ps 2.0 lw 1.5 lc rgb \"#888888\"",
+       "test perforated, no simulated verdict"},
+      {"np_none", false, std::nullopt, "pt 10 ps 2.0 lw 1.5 lc rgb \"#888888\"",
+       "test held, no simulated verdict"},
   };
   std::vector<std::string> items;
   items.push_back("1 with lines lw 2.5 dt (10,6) lc rgb \"#d62728\" title \"BLE limit (d = d_c)\"");
   for (const auto& c : classes) {
     std::vector<std::vector<double>> rows;
     for (const auto& m : plot.shots) {
-      if (m.test_perforated == c.perforated && m.right == c.right) rows.push_back({m.velocity_m_s * 1e-3, m.d_over_dc});
+      if (m.test_perforated == c.perforated && m.right == c.right)
+        rows.push_back({m.velocity_m_s * 1e-3, m.d_over_dc});
     }
     if (rows.empty()) continue;
     const std::string file = fmt::format("{}_{}.dat", id, c.stem);
@@ -259,8 +302,8 @@ Figure plot_validation(const ValidationPlot& plot, const fs::path& directory, co
   setup += "set xlabel \"projectile velocity (km/s)\"\n";
   setup += "set ylabel \"projectile diameter / BLE critical diameter (-)\"\n";
   setup += "set grid lc rgb \"#d0d0d0\"\nset key top left opaque box samplen 3 spacing 1.1\n";
-  setup += fmt::format("set xrange [{:g}:{:g}]\nset yrange [0:{:g}]\n", std::max(0.0, v_min - 0.08 * span),
-                       v_max + 0.08 * span, 1.7 * r_max);
+  setup += fmt::format("set xrange [{:g}:{:g}]\nset yrange [0:{:g}]\n",
+                       std::max(0.0, v_min - 0.08 * span), v_max + 0.08 * span, 1.7 * r_max);
   std::string command = "plot ";
   for (std::size_t i = 0; i < items.size(); ++i) command += (i ? ", \\\n     " : "") + items[i];
   command += "\n";

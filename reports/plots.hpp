@@ -36,7 +36,7 @@ struct CurveSeries {
   double angle_deg = 0;
   std::vector<CurvePointPlot> points;
   std::vector<std::pair<double, double>> ble;  // (v m/s, d m)
-  bool ble_dense = false;                      // sampled from the equation (else the study's points)
+  bool ble_dense = false;  // sampled from the equation (else the study's points)
 };
 
 struct ShotMarker {
@@ -48,10 +48,10 @@ struct ShotMarker {
 struct BallisticLimitPlot {
   std::string title;
   std::string ble_label;
-  std::vector<CurveSeries> series;  // one per angle
-  std::vector<ShotMarker> runs;     // the study's runs with a verdict
+  std::vector<CurveSeries> series;                     // one per angle
+  std::vector<ShotMarker> runs;                        // the study's runs with a verdict
   std::vector<std::pair<double, double>> failed_runs;  // (v m/s, d m) of runs without a verdict
-  std::vector<ShotMarker> shots;    // experimental overlay shots
+  std::vector<ShotMarker> shots;                       // experimental overlay shots
 };
 
 inline constexpr FigureSize validation_size{1200, 800};
@@ -60,9 +60,9 @@ inline constexpr FigureSize validation_size{1200, 800};
 /// simulation got it right.
 struct ValidationMarker {
   double velocity_m_s = 0;
-  double d_over_dc = 0;            // projectile diameter / the BLE's critical diameter
+  double d_over_dc = 0;  // projectile diameter / the BLE's critical diameter
   bool test_perforated = false;
-  std::optional<bool> right;       // nullopt: no simulated verdict (run failed or not run yet)
+  std::optional<bool> right;  // nullopt: no simulated verdict (run failed or not run yet)
 };
 
 struct ValidationPlot {
@@ -73,22 +73,25 @@ struct ValidationPlot {
 /// d / d_c(BLE) against velocity, the BLE's limit (1) as a line, each shot marked by its test
 /// result (triangle up: perforated, down: held) and by the simulation's (filled green: right,
 /// red: wrong, grey open: no verdict). Throws std::runtime_error with no shot or if gnuplot fails.
-[[nodiscard]] Figure plot_validation(const ValidationPlot& plot, const std::filesystem::path& directory,
-                                     const std::string& id, const std::string& caption);
+[[nodiscard]] Figure plot_validation(const ValidationPlot& plot,
+                                     const std::filesystem::path& directory, const std::string& id,
+                                     const std::string& caption);
 
 /// Draws the ballistic-limit figure into directory/<id>.png and <id>.svg. Throws
 /// std::runtime_error when there is nothing to draw or gnuplot fails.
-[[nodiscard]] Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const std::filesystem::path& directory,
+[[nodiscard]] Figure plot_ballistic_limit(const BallisticLimitPlot& plot,
+                                          const std::filesystem::path& directory,
                                           const std::string& id, const std::string& caption);
 
 struct DamageMapPlot {
   std::string title;
-  std::string lateral_label;        // "radius r (mm)" or "lateral position x (mm)"
+  std::string lateral_label;  // "radius r (mm)" or "lateral position x (mm)"
   std::vector<DamageMapRow> rows;
   double damage_threshold = 0.9;
 };
-[[nodiscard]] Figure plot_damage_map(const DamageMapPlot& plot, const std::filesystem::path& directory,
-                                     const std::string& id, const std::string& caption);
+[[nodiscard]] Figure plot_damage_map(const DamageMapPlot& plot,
+                                     const std::filesystem::path& directory, const std::string& id,
+                                     const std::string& caption);
 
 struct HistoryPoint {
   double time_s = 0;

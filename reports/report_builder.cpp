@@ -1,5 +1,7 @@
 #include "reports/report_builder.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -8,10 +10,8 @@
 #include <set>
 #include <stdexcept>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
-#include "geometry/particle_file.hpp"
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
 #include "postproc/damage_map.hpp"
 #include "reports/ble_curve.hpp"
 #include "reports/display.hpp"
@@ -30,7 +30,7 @@
 namespace sphield::reports {
 
 namespace fs = std::filesystem;
-using geometry::ParticleSet;
+using core::ParticleSet;
 using nlohmann::json;
 
 namespace {
@@ -64,21 +64,26 @@ struct Context {
   void add_figure(const Figure& f) {
     const auto size = png_size(f.png);
     if (!size) {
-      notice(fmt::format("Figure '{}' was not written ({} is missing or not a PNG).", f.id, f.png.filename().string()));
+      notice(fmt::format("Figure '{}' was not written ({} is missing or not a PNG).", f.id,
+                         f.png.filename().string()));
       return;
     }
     if (size->width != f.width || size->height != f.height) {
-      notice(fmt::format("Figure '{}' has {}x{} pixels instead of {}x{}; it is shown as it is.", f.id, size->width,
-                         size->height, f.width, f.height));
+      notice(fmt::format("Figure '{}' has {}x{} pixels instead of {}x{}; it is shown as it is.",
+                         f.id, size->width, size->height, f.width, f.height));
     }
     doc.figure(f);
     figures.push_back(f);
-    if (options.progress) options.progress(fmt::format("figure {} ({}x{})", f.png.string(), f.width, f.height));
+    if (options.progress)
+      options.progress(fmt::format("figure {} ({}x{})", f.png.string(), f.width, f.height));
   }
   [[nodiscard]] bool can_render() const { return options.render_particles && display_available(); }
   [[nodiscard]] std::string no_render_reason() const {
-    if (!options.render_particles) return options.no_render_reason.empty() ? "rendering was switched off (--no-render)" : options.no_render_reason;
-    return options.no_render_reason.empty() ? "no X display (DISPLAY is unset)" : options.no_render_reason;
+    if (!options.render_particles)
+      return options.no_render_reason.empty() ? "rendering was switched off (--no-render)"
+                                              : options.no_render_reason;
+    return options.no_render_reason.empty() ? "no X display (DISPLAY is unset)"
+                                            : options.no_render_reason;
   }
 };
 
@@ -119,19 +124,29 @@ double damage_threshold_of(const ReportOptions& options, const std::optional<jso
 struct RunRow {
   std::string id;
   std::optional<double> diameter_m, velocity_m_s, angle_deg;
-  std::string verdict;       // study vocabulary
+  std::string verdict;  // study vocabulary
   std::string failure_mode;
   std::optional<double> wall_seconds;
-  std::string status;        // solver status, run message, what is missing
+  std::string status;  // solver status, run message, what is missing
   const RunInputs* run = nullptr;
 };
 
 Table runs_table(const std::vector<RunRow>& rows) {
   Table t;
   t.caption = "Runs";
-  t.header = {"run", "diameter (mm)", "velocity (km/s)", "angle (deg)", "verdict", "failure mode",
-              "hole diameter (mm)", "spall mass (g)", "debris leading edge (km/s)", "debris radial (km/s)",
-              "energy error (%)", "wall time (s)", "status"};
+  t.header = {"run",
+              "diameter (mm)",
+              "velocity (km/s)",
+              "angle (deg)",
+              "verdict",
+              "failure mode",
+              "hole diameter (mm)",
+              "spall mass (g)",
+              "debris leading edge (km/s)",
+              "debris radial (km/s)",
+              "energy error (%)",
+              "wall time (s)",
+              "status"};
   t.numeric = {false, true, true, true, false, false, true, true, true, true, true, true, false};
   for (const auto& r : rows) {
     const json* post = r.run != nullptr && r.run->post ? &*r.run->post : nullptr;
@@ -139,16 +154,18 @@ Table runs_table(const std::vector<RunRow>& rows) {
     auto post_number = [&](std::initializer_list<const char*> path) {
       return post != nullptr ? json_number(*post, path) : std::nullopt;
     };
-    std::optional<double> energy = summary != nullptr ? json_number(*summary, {"energy", "relative_error"}) : std::nullopt;
+    std::optional<double> energy =
+        summary != nullptr ? json_number(*summary, {"energy", "relative_error"}) : std::nullopt;
     std::optional<double> wall = r.wall_seconds;
     if (!wall && summary != nullptr) wall = json_number(*summary, {"wall_seconds"});
-    t.rows.push_back({r.id, format_number(r.diameter_m, 1e3, 5), format_number(r.velocity_m_s, 1e-3, 4),
-                      format_number(r.angle_deg, 1, 3), verdict_text(r.verdict), mode_text(r.failure_mode),
-                      format_number(post_number({"rear_wall", "hole_diameter_m"}), 1e3, 4),
-                      format_number(post_number({"rear_wall", "spall_mass_kg"}), 1e3, 4),
-                      format_number(post_number({"debris_cloud", "leading_edge_velocity_m_s"}), 1e-3, 4),
-                      format_number(post_number({"debris_cloud", "radial_velocity_m_s"}), 1e-3, 4),
-                      format_number(energy, 100, 3), format_number(wall, 1, 4), r.status});
+    t.rows.push_back(
+        {r.id, format_number(r.diameter_m, 1e3, 5), format_number(r.velocity_m_s, 1e-3, 4),
+         format_number(r.angle_deg, 1, 3), verdict_text(r.verdict), mode_text(r.failure_mode),
+         format_number(post_number({"rear_wall", "hole_diameter_m"}), 1e3, 4),
+         format_number(post_number({"rear_wall", "spall_mass_kg"}), 1e3, 4),
+         format_number(post_number({"debris_cloud", "leading_edge_velocity_m_s"}), 1e-3, 4),
+         format_number(post_number({"debris_cloud", "radial_velocity_m_s"}), 1e-3, 4),
+         format_number(energy, 100, 3), format_number(wall, 1, 4), r.status});
   }
   return t;
 }
@@ -160,8 +177,10 @@ std::string run_status(const RunInputs* run, const std::string& message) {
   if (run == nullptr) {
     parts.push_back("no run directory");
   } else {
-    if (!run->summary) parts.push_back("no summary.json");
-    else parts.push_back(run->status().empty() ? "no status" : run->status());
+    if (!run->summary)
+      parts.push_back("no summary.json");
+    else
+      parts.push_back(run->status().empty() ? "no status" : run->status());
     if (!run->post) parts.push_back("no post.json");
   }
   std::string out;
@@ -169,38 +188,50 @@ std::string run_status(const RunInputs* run, const std::string& message) {
   return out;
 }
 
-void shield_tables(Context& ctx, const geometry::Case& c, const fs::path& materials_dir, bool study) {
+void shield_tables(Context& ctx, const core::Case& c, const fs::path& materials_dir, bool study) {
   Table layers;
-  layers.caption = "Shield (front to back; positions along the impact axis from the bumper's front face)";
-  layers.header = {"layer", "material", "thickness (mm)", "gap (mm)", "front face (mm)", "width (mm)", "layup angle (deg)"};
+  layers.caption =
+      "Shield (front to back; positions along the impact axis from the bumper's front face)";
+  layers.header = {"layer",           "material",   "thickness (mm)",   "gap (mm)",
+                   "front face (mm)", "width (mm)", "layup angle (deg)"};
   layers.numeric = {false, false, true, true, true, true, true};
   for (const auto& l : c.layers) {
-    layers.rows.push_back({l.name, l.material, format_number(l.thickness_m, 1e3, 4), format_number(l.gap_m, 1e3, 4),
-                           format_number(l.front_m, 1e3, 5), format_number(l.width_m, 1e3, 4),
+    layers.rows.push_back({l.name, l.material, format_number(l.thickness_m, 1e3, 4),
+                           format_number(l.gap_m, 1e3, 4), format_number(l.front_m, 1e3, 5),
+                           format_number(l.width_m, 1e3, 4),
                            format_number(l.layup_angle_rad, rad_to_deg, 3)});
   }
   ctx.doc.table(layers);
   const auto& p = c.projectile;
   Table threat;
-  threat.caption = study ? "Projectile of the base case (the study varies its diameter and velocity)" : "Projectile";
-  threat.header = {"material", "shape", "diameter (mm)", "velocity (km/s)", "angle (deg)", "standoff (mm)"};
+  threat.caption = study
+                       ? "Projectile of the base case (the study varies its diameter and velocity)"
+                       : "Projectile";
+  threat.header = {"material",        "shape",       "diameter (mm)",
+                   "velocity (km/s)", "angle (deg)", "standoff (mm)"};
   threat.numeric = {false, false, true, true, true, true};
-  threat.rows.push_back({p.material, geometry::to_string(p.shape), format_number(p.diameter_m, 1e3, 5),
-                         format_number(p.velocity_m_s, 1e-3, 4), format_number(p.angle_rad, rad_to_deg, 3),
+  threat.rows.push_back({p.material, core::to_string(p.shape), format_number(p.diameter_m, 1e3, 5),
+                         format_number(p.velocity_m_s, 1e-3, 4),
+                         format_number(p.angle_rad, rad_to_deg, 3),
                          format_number(p.standoff_m, 1e3, 4)});
   ctx.doc.table(threat);
   Table settings;
   settings.caption = "Case settings";
   settings.header = {"setting", "value"};
-  settings.rows = {{"case", c.name + " (" + c.source.string() + ")"},
-                   {"dimension", geometry::to_string(c.dimension)},
-                   {"particle spacing", mm(c.spacing_m)},
-                   {"end time", fmt::format("{:.4g} µs", c.end_time_s * 1e6)},
-                   {"kernel", geometry::to_string(c.solver.kernel)},
-                   {"artificial stress", c.solver.artificial_stress ? fmt::format("on (ε = {:g})", c.solver.artificial_stress_epsilon) : "off"},
-                   {"artificial viscosity", fmt::format("α = {:g}, β = {:g}", c.solver.artificial_viscosity_alpha, c.solver.artificial_viscosity_beta)},
-                   {"material models", c.solver.material_model},
-                   {"materials folder", materials_dir.string()}};
+  settings.rows = {
+      {"case", c.name + " (" + c.source.string() + ")"},
+      {"dimension", core::to_string(c.dimension)},
+      {"particle spacing", mm(c.spacing_m)},
+      {"end time", fmt::format("{:.4g} µs", c.end_time_s * 1e6)},
+      {"kernel", core::to_string(c.solver.kernel)},
+      {"artificial stress", c.solver.artificial_stress
+                                ? fmt::format("on (ε = {:g})", c.solver.artificial_stress_epsilon)
+                                : "off"},
+      {"artificial viscosity",
+       fmt::format("α = {:g}, β = {:g}", c.solver.artificial_viscosity_alpha,
+                   c.solver.artificial_viscosity_beta)},
+      {"material models", c.solver.material_model},
+      {"materials folder", materials_dir.string()}};
   ctx.doc.table(settings);
 
   // Materials with their sources.
@@ -222,8 +253,9 @@ void shield_tables(Context& ctx, const geometry::Case& c, const fs::path& materi
     }
     bool first = true;
     for (const auto& s : record.sections) {
-      materials.rows.push_back({first ? name : "", first ? who : "", first ? record.model : "", first ? record.density : "",
-                                s.section, s.source.empty() ? "(no source given)" : s.source, s.notes});
+      materials.rows.push_back({first ? name : "", first ? who : "", first ? record.model : "",
+                                first ? record.density : "", s.section,
+                                s.source.empty() ? "(no source given)" : s.source, s.notes});
       first = false;
     }
   }
@@ -236,24 +268,31 @@ void solver_table(Context& ctx, const RunInputs& run) {
   Table t;
   t.caption = "Solver summary (summary.json)";
   t.header = {"quantity", "value"};
-  auto row = [&](const std::string& name, const std::string& value) { t.rows.push_back({name, value}); };
+  auto row = [&](const std::string& name, const std::string& value) {
+    t.rows.push_back({name, value});
+  };
   row("status", run.status().empty() ? "-" : run.status());
   row("particles", format_number(json_number(s, {"particles"}), 1, 10));
   row("steps", format_number(json_number(s, {"steps"}), 1, 10));
   row("simulated time (µs)", format_number(json_number(s, {"simulated_time_s"}), 1e6, 5));
   row("wall time (s)", format_number(json_number(s, {"wall_seconds"}), 1, 5));
   row("threads", format_number(json_number(s, {"threads"}), 1, 4));
-  row("particle-steps per second", format_number(json_number(s, {"particle_steps_per_second"}), 1, 4));
-  row("energy initial / final (J)", format_number(json_number(s, {"energy", "initial_j"}), 1, 6) + " / " +
+  row("particle-steps per second",
+      format_number(json_number(s, {"particle_steps_per_second"}), 1, 4));
+  row("energy initial / final (J)", format_number(json_number(s, {"energy", "initial_j"}), 1, 6) +
+                                        " / " +
                                         format_number(json_number(s, {"energy", "final_j"}), 1, 6));
-  row("energy relative error (%)", format_number(json_number(s, {"energy", "relative_error"}), 100, 3));
+  row("energy relative error (%)",
+      format_number(json_number(s, {"energy", "relative_error"}), 100, 3));
   auto vec_text = [&](const char* key) {
     if (!s.contains("momentum") || !s["momentum"].contains(key)) return std::string("-");
     const auto& m = s["momentum"][key];
     if (m.is_number()) return fmt::format("{:.5g}", m.get<double>());
     if (m.is_array()) {
       std::string out = "(";
-      for (std::size_t i = 0; i < m.size(); ++i) out += (i ? ", " : "") + (m[i].is_number() ? fmt::format("{:.5g}", m[i].get<double>()) : std::string("?"));
+      for (std::size_t i = 0; i < m.size(); ++i)
+        out += (i ? ", " : "") +
+               (m[i].is_number() ? fmt::format("{:.5g}", m[i].get<double>()) : std::string("?"));
       return out + ")";
     }
     return std::string("-");
@@ -267,29 +306,43 @@ void post_tables(Context& ctx, const json& post, const std::string& solver_statu
   Table t;
   t.caption = "Rear wall and debris cloud (post.json)";
   t.header = {"quantity", "value"};
-  auto row = [&](const std::string& name, const std::string& value) { t.rows.push_back({name, value}); };
-  row("perforated (BLE sense: perforation or detached spall)", json_bool(post, {"perforated"}).value_or(false) ? "yes" : "no");
+  auto row = [&](const std::string& name, const std::string& value) {
+    t.rows.push_back({name, value});
+  };
+  row("perforated (BLE sense: perforation or detached spall)",
+      json_bool(post, {"perforated"}).value_or(false) ? "yes" : "no");
   row("failure mode", mode_text(json_string(post, {"failure_mode"}).value_or("")));
   row("first failure at (µs)", format_number(json_number(post, {"failure_time_s"}), 1e6, 4));
-  row("rear wall failed fraction (%)", format_number(json_number(post, {"rear_wall", "failed_fraction"}), 100, 4));
-  row("hole diameter (mm)", format_number(json_number(post, {"rear_wall", "hole_diameter_m"}), 1e3, 4));
+  row("rear wall failed fraction (%)",
+      format_number(json_number(post, {"rear_wall", "failed_fraction"}), 100, 4));
+  row("hole diameter (mm)",
+      format_number(json_number(post, {"rear_wall", "hole_diameter_m"}), 1e3, 4));
   row("spall mass (g)", format_number(json_number(post, {"rear_wall", "spall_mass_kg"}), 1e3, 4));
-  row("max rear-face deflection (mm)", format_number(json_number(post, {"rear_wall", "max_deflection_m"}), 1e3, 4));
-  row("debris cloud mass (g)", format_number(json_number(post, {"debris_cloud", "mass_kg"}), 1e3, 4));
+  row("max rear-face deflection (mm)",
+      format_number(json_number(post, {"rear_wall", "max_deflection_m"}), 1e3, 4));
+  row("debris cloud mass (g)",
+      format_number(json_number(post, {"debris_cloud", "mass_kg"}), 1e3, 4));
   row("debris fragments", format_number(json_number(post, {"debris_cloud", "fragments"}), 1, 8));
-  row("debris leading-edge velocity (km/s)", format_number(json_number(post, {"debris_cloud", "leading_edge_velocity_m_s"}), 1e-3, 4));
-  row("debris radial velocity (km/s)", format_number(json_number(post, {"debris_cloud", "radial_velocity_m_s"}), 1e-3, 4));
-  row("debris half-angle (deg)", format_number(json_number(post, {"debris_cloud", "half_angle_deg"}), 1, 3));
-  row("debris measured at (µs)", format_number(json_number(post, {"debris_cloud", "reference_time_s"}), 1e6, 4));
-  row("damage threshold", format_number(json_number(post, {"thresholds", "damage_threshold"}), 1, 3));
+  row("debris leading-edge velocity (km/s)",
+      format_number(json_number(post, {"debris_cloud", "leading_edge_velocity_m_s"}), 1e-3, 4));
+  row("debris radial velocity (km/s)",
+      format_number(json_number(post, {"debris_cloud", "radial_velocity_m_s"}), 1e-3, 4));
+  row("debris half-angle (deg)",
+      format_number(json_number(post, {"debris_cloud", "half_angle_deg"}), 1, 3));
+  row("debris measured at (µs)",
+      format_number(json_number(post, {"debris_cloud", "reference_time_s"}), 1e6, 4));
+  row("damage threshold",
+      format_number(json_number(post, {"thresholds", "damage_threshold"}), 1, 3));
   ctx.doc.table(t);
   if (post.contains("layers") && post["layers"].is_array() && !post["layers"].empty()) {
     Table layers;
     layers.caption = "Every layer (post.json layers, maxima over the snapshots)";
-    layers.header = {"layer", "failure mode", "through path", "hole diameter (mm)", "spall mass (g)", "max deflection (mm)", "failed (%)"};
+    layers.header = {"layer",          "failure mode",        "through path", "hole diameter (mm)",
+                     "spall mass (g)", "max deflection (mm)", "failed (%)"};
     layers.numeric = {false, false, false, true, true, true, true};
     for (const auto& l : post["layers"]) {
-      layers.rows.push_back({json_string(l, {"name"}).value_or("?"), mode_text(json_string(l, {"failure_mode"}).value_or("")),
+      layers.rows.push_back({json_string(l, {"name"}).value_or("?"),
+                             mode_text(json_string(l, {"failure_mode"}).value_or("")),
                              json_bool(l, {"through_path"}).value_or(false) ? "yes" : "no",
                              format_number(json_number(l, {"hole_diameter_m"}), 1e3, 4),
                              format_number(json_number(l, {"spall_mass_kg"}), 1e3, 4),
@@ -302,7 +355,8 @@ void post_tables(Context& ctx, const json& post, const std::string& solver_statu
     for (const auto& w : post["warnings"]) {
       if (!w.is_string()) continue;
       const std::string text = w.get<std::string>();
-      if (!solver_status.empty() && text.find(solver_status) != std::string::npos) continue;  // said already
+      if (!solver_status.empty() && text.find(solver_status) != std::string::npos)
+        continue;  // said already
       ctx.notice("sphield-post: " + text);
     }
   }
@@ -317,15 +371,18 @@ std::vector<std::size_t> pick_snapshots(std::size_t n, int panels) {
   if (n == 0) return out;
   const std::size_t k = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(panels, 1)));
   for (std::size_t i = 0; i < k; ++i) {
-    const std::size_t index = k == 1 ? n - 1 : static_cast<std::size_t>(std::llround(static_cast<double>(i) * (n - 1) / (k - 1)));
+    const std::size_t index =
+        k == 1 ? n - 1
+               : static_cast<std::size_t>(std::llround(static_cast<double>(i) * (n - 1) / (k - 1)));
     if (out.empty() || out.back() != index) out.push_back(index);
   }
   return out;
 }
 
 std::string body_name(const ParticleSet& p, int body) {
-  return body >= 0 && static_cast<std::size_t>(body) < p.body_names.size() ? p.body_names[static_cast<std::size_t>(body)]
-                                                                          : fmt::format("body {}", body);
+  return body >= 0 && static_cast<std::size_t>(body) < p.body_names.size()
+             ? p.body_names[static_cast<std::size_t>(body)]
+             : fmt::format("body {}", body);
 }
 
 /// Material name of each body, from the particles.
@@ -341,8 +398,8 @@ std::map<int, std::string> body_materials(const ParticleSet& p) {
 
 struct RunFigureRequest {
   const RunInputs* run = nullptr;
-  std::string prefix;         // figure id prefix ("" for a single run)
-  std::string label;          // "d = 3 mm, 6.5 km/s"
+  std::string prefix;  // figure id prefix ("" for a single run)
+  std::string label;   // "d = 3 mm, 6.5 km/s"
   fs::path materials_dir;
   double damage_threshold = default_damage_threshold;
 };
@@ -354,20 +411,26 @@ void damage_state_table(Context& ctx, const ParticleSet& last, double threshold)
   for (std::size_t i = 0; i < last.size(); ++i) {
     auto& c = per_body[last.body[i]];
     for (StateCounts* s : {&c, &all}) {
-      if (states[i] == DamageState::failed) ++s->failed;
-      else if (states[i] == DamageState::damaged) ++s->damaged;
-      else ++s->intact;
+      if (states[i] == DamageState::failed)
+        ++s->failed;
+      else if (states[i] == DamageState::damaged)
+        ++s->damaged;
+      else
+        ++s->intact;
     }
   }
   Table t;
-  t.caption = fmt::format("Damage state of the particles at {} (damaged: damage ≥ {:g} and not failed; failed: "
-                          "limiting specific dissipation, seed eq. 8)", format_time_us(last.time_s), threshold);
+  t.caption = fmt::format(
+      "Damage state of the particles at {} (damaged: damage ≥ {:g} and not failed; failed: "
+      "limiting specific dissipation, seed eq. 8)",
+      format_time_us(last.time_s), threshold);
   t.header = {"body", "particles", "intact", "damaged", "failed", "damaged (%)", "failed (%)"};
   t.numeric = {false, true, true, true, true, true, true};
   auto row = [&](const std::string& name, const StateCounts& c) {
     const double n = static_cast<double>(std::max<std::size_t>(c.total(), 1));
-    t.rows.push_back({name, std::to_string(c.total()), std::to_string(c.intact), std::to_string(c.damaged),
-                      std::to_string(c.failed), fmt::format("{:.2f}", 100.0 * static_cast<double>(c.damaged) / n),
+    t.rows.push_back({name, std::to_string(c.total()), std::to_string(c.intact),
+                      std::to_string(c.damaged), std::to_string(c.failed),
+                      fmt::format("{:.2f}", 100.0 * static_cast<double>(c.damaged) / n),
                       fmt::format("{:.2f}", 100.0 * static_cast<double>(c.failed) / n)});
   };
   for (const auto& [body, c] : per_body) row(body_name(last, body), c);
@@ -377,7 +440,8 @@ void damage_state_table(Context& ctx, const ParticleSet& last, double threshold)
 
 void history_figure(Context& ctx, const RunFigureRequest& req) {
   const json& post = *req.run->post;
-  if (!post.contains("time_series") || !post["time_series"].is_array() || post["time_series"].empty()) {
+  if (!post.contains("time_series") || !post["time_series"].is_array() ||
+      post["time_series"].empty()) {
     ctx.notice("post.json has no time series: the rear-wall history is left out.");
     return;
   }
@@ -392,12 +456,13 @@ void history_figure(Context& ctx, const RunFigureRequest& req) {
   }
   plot.failure_time_s = json_number(post, {"failure_time_s"});
   try {
-    ctx.add_figure(plot_history(plot, ctx.figures_dir, req.prefix + "rear_wall_history",
-                                std::string("Rear wall over time: the largest rear-face deflection and the failed "
-                                            "(broken) fraction of the rear wall's mass at each snapshot (post.json "
-                                            "time series)") +
-                                    (plot.failure_time_s ? "; the dotted line marks the first snapshot showing failure."
-                                                         : "; no snapshot shows the rear wall failed.")));
+    ctx.add_figure(plot_history(
+        plot, ctx.figures_dir, req.prefix + "rear_wall_history",
+        std::string("Rear wall over time: the largest rear-face deflection and the failed "
+                    "(broken) fraction of the rear wall's mass at each snapshot (post.json "
+                    "time series)") +
+            (plot.failure_time_s ? "; the dotted line marks the first snapshot showing failure."
+                                 : "; no snapshot shows the rear wall failed.")));
   } catch (const std::exception& e) {
     ctx.notice(std::string("The rear-wall history is left out: ") + e.what());
   }
@@ -408,7 +473,7 @@ void damage_map_figure(Context& ctx, const RunFigureRequest& req, const Particle
   DamageMapPlot plot;
   plot.damage_threshold = req.damage_threshold;
   std::string from;
-  geometry::Dimension dimension = frame != nullptr ? frame->dimension : geometry::Dimension::axisymmetric;
+  core::Dimension dimension = frame != nullptr ? frame->dimension : core::Dimension::axisymmetric;
   if (!req.run->damage_map_csv.empty()) {
     try {
       plot.rows = read_damage_map_csv(req.run->damage_map_csv);
@@ -420,32 +485,39 @@ void damage_map_figure(Context& ctx, const RunFigureRequest& req, const Particle
   if (plot.rows.empty() && last != nullptr && frame != nullptr && !frame->layers.empty()) {
     plot.rows = [&] {
       std::vector<DamageMapRow> rows;
-      for (const auto& b : postproc::damage_map(*last, *frame, frame->rear_wall_index(), req.damage_threshold)) {
-        rows.push_back({b.lateral_min_m, b.lateral_max_m, static_cast<double>(b.particles), b.mass_kg, b.failed_fraction,
-                        b.damaged_fraction, b.mean_damage, b.max_damage});
+      for (const auto& b :
+           postproc::damage_map(*last, *frame, frame->rear_wall_index(), req.damage_threshold)) {
+        rows.push_back({b.lateral_min_m, b.lateral_max_m, static_cast<double>(b.particles),
+                        b.mass_kg, b.failed_fraction, b.damaged_fraction, b.mean_damage,
+                        b.max_damage});
       }
       return rows;
     }();
     from = "the last snapshot";
   }
   if (plot.rows.empty()) {
-    ctx.notice("No rear-wall damage map: neither post/rear_wall_damage.csv nor a snapshot to compute it from.");
+    ctx.notice(
+        "No rear-wall damage map: neither post/rear_wall_damage.csv nor a snapshot to compute it "
+        "from.");
     return;
   }
-  plot.lateral_label = dimension == geometry::Dimension::planar ? "lateral position x (mm)" : "radius r (mm)";
+  plot.lateral_label =
+      dimension == core::Dimension::planar ? "lateral position x (mm)" : "radius r (mm)";
   plot.title = "Rear-wall damage map" + (req.label.empty() ? std::string() : " — " + req.label);
   try {
-    ctx.add_figure(plot_damage_map(plot, ctx.figures_dir, req.prefix + "rear_wall_damage_map",
-                                   fmt::format("Rear-wall damage map from {}: per lateral bin, the mass fractions that "
-                                               "failed and that are broken (failed or damage ≥ {:g}), and the mean and "
-                                               "largest damage.", from, req.damage_threshold)));
+    ctx.add_figure(plot_damage_map(
+        plot, ctx.figures_dir, req.prefix + "rear_wall_damage_map",
+        fmt::format("Rear-wall damage map from {}: per lateral bin, the mass fractions that "
+                    "failed and that are broken (failed or damage ≥ {:g}), and the mean and "
+                    "largest damage.",
+                    from, req.damage_threshold)));
   } catch (const std::exception& e) {
     ctx.notice(std::string("The rear-wall damage map is left out: ") + e.what());
   }
 }
 
-Panel make_panel(std::string title, ScenePoints points, const SceneGeometry& g, ViewBox view, Orientation o,
-                 std::size_t scale, std::array<double, 4> viewport) {
+Panel make_panel(std::string title, ScenePoints points, const SceneGeometry& g, ViewBox view,
+                 Orientation o, std::size_t scale, std::array<double, 4> viewport) {
   Panel p;
   p.title = std::move(title);
   p.points = std::move(points);
@@ -454,7 +526,8 @@ Panel make_panel(std::string title, ScenePoints points, const SceneGeometry& g, 
   p.outlines = layer_outlines(g, o);
   p.scale = scale;
   p.viewport = viewport;
-  p.axis_note = o == Orientation::axial_horizontal ? "impact direction →" : "impact direction ↓ (from the top)";
+  p.axis_note = o == Orientation::axial_horizontal ? "impact direction →"
+                                                   : "impact direction ↓ (from the top)";
   return p;
 }
 
@@ -466,25 +539,32 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
   }
   ParticleSet first;
   try {
-    first = geometry::read_particle_file(run.snapshots.front());
+    first = core::read_particle_file(run.snapshots.front());
   } catch (const std::exception& e) {
-    ctx.input_problem(std::string("The first snapshot is unreadable, no particle figures: ") + e.what());
+    ctx.input_problem(std::string("The first snapshot is unreadable, no particle figures: ") +
+                      e.what());
     return;
   }
   // The frame: from the case stored in the snapshot, else from the particles.
   postproc::ShieldFrame frame;
-  std::optional<geometry::Case> shield_case;
+  std::optional<core::Case> shield_case;
   {
     const auto rc = read_run_case(first.case_toml, run.snapshots.front(), req.materials_dir);
     shield_case = rc.shield_case;
     std::vector<std::string> warnings;
     try {
-      frame = shield_case ? postproc::frame_from_case(*shield_case, first, &warnings) : postproc::frame_from_particles(first);
+      frame = shield_case ? postproc::frame_from_case(*shield_case, first, &warnings)
+                          : postproc::frame_from_particles(first);
     } catch (const std::exception& e) {
-      ctx.input_problem(std::string("The shield's layers cannot be found in the snapshot, no particle figures: ") + e.what());
+      ctx.input_problem(
+          std::string(
+              "The shield's layers cannot be found in the snapshot, no particle figures: ") +
+          e.what());
       return;
     }
-    if (!shield_case) ctx.input_problem("The case stored in the snapshot is unreadable (" + rc.error + "); the layers are taken from the particles.");
+    if (!shield_case)
+      ctx.input_problem("The case stored in the snapshot is unreadable (" + rc.error +
+                        "); the layers are taken from the particles.");
     for (const auto& w : warnings) ctx.notice("Shield frame: " + w);
   }
   const SceneGeometry g = scene_geometry(frame, first);
@@ -492,7 +572,8 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
   const auto load_last = [&]() -> const ParticleSet* {
     if (!last_set) {
       try {
-        last_set = run.snapshots.size() == 1 ? first : geometry::read_particle_file(run.snapshots.back());
+        last_set =
+            run.snapshots.size() == 1 ? first : core::read_particle_file(run.snapshots.back());
       } catch (const std::exception& e) {
         ctx.input_problem(std::string("The last snapshot is unreadable: ") + e.what());
         return nullptr;
@@ -503,39 +584,50 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
 
   const bool render = ctx.can_render();
   if (!render) {
-    ctx.notice("Particle figures (impact sequence, damage) are left out: " + ctx.no_render_reason() + ".");
+    ctx.notice(
+        "Particle figures (impact sequence, damage) are left out: " + ctx.no_render_reason() + ".");
   }
 
   if (render) {
     // Impact sequence (seed Fig. 2).
     double v_max = shield_case ? shield_case->projectile.velocity_m_s * 1e-3 : 0.0;
-    if (!(v_max > 0)) v_max = std::max(max_value(speed_points(first, g, Orientation::axial_horizontal)), 1e-3);
-    const auto picks = pick_snapshots(run.snapshots.size(), std::clamp(ctx.options.sequence_panels, 4, 6));
+    if (!(v_max > 0))
+      v_max = std::max(max_value(speed_points(first, g, Orientation::axial_horizontal)), 1e-3);
+    const auto picks =
+        pick_snapshots(run.snapshots.size(), std::clamp(ctx.options.sequence_panels, 4, 6));
     PanelFigure seq;
     seq.width = sequence_width;
     seq.height = sequence_height;
-    seq.title = "Impact sequence, particles coloured by speed" + (req.label.empty() ? std::string() : " — " + req.label);
+    seq.title = "Impact sequence, particles coloured by speed" +
+                (req.label.empty() ? std::string() : " — " + req.label);
     seq.scales.push_back(ContinuousScale{"|v| (km/s)", 0.0, v_max, ColourMap::turbo});
     if (picks.size() < 4) {
-      ctx.notice(fmt::format("The run has {} snapshot(s): the impact sequence shows {} time(s) instead of 4-6.",
-                             run.snapshots.size(), picks.size()));
+      ctx.notice(fmt::format(
+          "The run has {} snapshot(s): the impact sequence shows {} time(s) instead of 4-6.",
+          run.snapshots.size(), picks.size()));
     }
-    const int columns = picks.size() <= 3 ? static_cast<int>(picks.size()) : picks.size() == 4 ? 2 : 3;
-    const int rows = static_cast<int>((picks.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
+    const int columns = picks.size() <= 3   ? static_cast<int>(picks.size())
+                        : picks.size() == 4 ? 2
+                                            : 3;
+    const int rows = static_cast<int>((picks.size() + static_cast<std::size_t>(columns) - 1) /
+                                      static_cast<std::size_t>(columns));
     const auto viewports = grid_viewports(rows, columns, static_cast<int>(picks.size()));
     const ViewBox whole = whole_view(g, Orientation::axial_horizontal);
     std::vector<double> times;
     bool sequence_ok = true;
     for (std::size_t k = 0; k < picks.size(); ++k) {
       try {
-        const ParticleSet p = picks[k] == 0 ? first : geometry::read_particle_file(run.snapshots[picks[k]]);
+        const ParticleSet p =
+            picks[k] == 0 ? first : core::read_particle_file(run.snapshots[picks[k]]);
         times.push_back(p.time_s);
-        seq.panels.push_back(make_panel(format_time_us(p.time_s), speed_points(p, g, Orientation::axial_horizontal), g,
-                                        whole, Orientation::axial_horizontal, 0, viewports[k]));
+        seq.panels.push_back(make_panel(format_time_us(p.time_s),
+                                        speed_points(p, g, Orientation::axial_horizontal), g, whole,
+                                        Orientation::axial_horizontal, 0, viewports[k]));
         if (picks[k] + 1 == run.snapshots.size()) last_set = p;
       } catch (const std::exception& e) {
-        ctx.input_problem(fmt::format("Snapshot {} is unreadable, the impact sequence is left out: {}",
-                               run.snapshots[picks[k]].filename().string(), e.what()));
+        ctx.input_problem(
+            fmt::format("Snapshot {} is unreadable, the impact sequence is left out: {}",
+                        run.snapshots[picks[k]].filename().string(), e.what()));
         sequence_ok = false;
         break;
       }
@@ -545,17 +637,25 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
       try {
         render_panel_figure(seq, png);
         std::string list;
-        for (std::size_t i = 0; i < times.size(); ++i) list += (i ? ", " : "") + fmt::format("{:.3g}", times[i] * 1e6);
-        ctx.add_figure({req.prefix + "sequence",
-                        fmt::format("Impact sequence at t = {} µs: particles coloured by speed |v| (0 to the impact "
-                                    "speed {:.3g} km/s, faster particles saturate), the layers' original outlines in grey. "
-                                    "{}; the impact travels left to right.",
-                                    list, v_max,
-                                    g.frame.dimension == geometry::Dimension::axisymmetric
-                                        ? "Axisymmetric run: the (r, axis) half-plane is mirrored about the axis"
-                                        : g.frame.dimension == geometry::Dimension::three_d ? "3-D run: the slice |y| ≤ 0.75 spacing through the axis"
-                                                                                            : "Planar run"),
-                        png, {}, seq.width, seq.height});
+        for (std::size_t i = 0; i < times.size(); ++i)
+          list += (i ? ", " : "") + fmt::format("{:.3g}", times[i] * 1e6);
+        ctx.add_figure(
+            {req.prefix + "sequence",
+             fmt::format(
+                 "Impact sequence at t = {} µs: particles coloured by speed |v| (0 to the impact "
+                 "speed {:.3g} km/s, faster particles saturate), the layers' original outlines in "
+                 "grey. "
+                 "{}; the impact travels left to right.",
+                 list, v_max,
+                 g.frame.dimension == core::Dimension::axisymmetric
+                     ? "Axisymmetric run: the (r, axis) half-plane is mirrored about the axis"
+                 : g.frame.dimension == core::Dimension::three_d
+                     ? "3-D run: the slice |y| ≤ 0.75 spacing through the axis"
+                     : "Planar run"),
+             png,
+             {},
+             seq.width,
+             seq.height});
       } catch (const std::exception& e) {
         ctx.notice(std::string("The impact sequence could not be rendered: ") + e.what());
       }
@@ -566,9 +666,12 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
   if (last == nullptr) return;
 
   if (render) {
-    // Damage states (seed Fig. 3): the whole shield at mid-time and at the end, the rear wall close up.
-    const CategoricalScale states{"particle state", {"intact", fmt::format("damaged (≥ {:g})", req.damage_threshold), "failed"},
-                                  {intact_colour, damaged_colour, failed_colour}};
+    // Damage states (seed Fig. 3): the whole shield at mid-time and at the end, the rear wall close
+    // up.
+    const CategoricalScale states{
+        "particle state",
+        {"intact", fmt::format("damaged (≥ {:g})", req.damage_threshold), "failed"},
+        {intact_colour, damaged_colour, failed_colour}};
     PanelFigure fig;
     fig.width = damage_width;
     fig.height = damage_height;
@@ -578,39 +681,56 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
     std::optional<ParticleSet> mid;
     if (run.snapshots.size() >= 3) {
       try {
-        mid = geometry::read_particle_file(run.snapshots[run.snapshots.size() / 2]);
+        mid = core::read_particle_file(run.snapshots[run.snapshots.size() / 2]);
       } catch (const std::exception& e) {
         ctx.input_problem(std::string("The middle snapshot is unreadable: ") + e.what());
       }
     }
     StateCounts counts;
-    const auto last_points = state_points(*last, g, Orientation::axial_horizontal, req.damage_threshold, &counts);
+    const auto last_points =
+        state_points(*last, g, Orientation::axial_horizontal, req.damage_threshold, &counts);
     if (mid) {
-      fig.panels.push_back(make_panel(format_time_us(mid->time_s), state_points(*mid, g, Orientation::axial_horizontal, req.damage_threshold),
-                                      g, whole, Orientation::axial_horizontal, 0, {0, 0.5, 0.5, 1}));
-      fig.panels.push_back(make_panel(format_time_us(last->time_s), last_points, g, whole, Orientation::axial_horizontal, 0, {0.5, 0.5, 1, 1}));
+      fig.panels.push_back(
+          make_panel(format_time_us(mid->time_s),
+                     state_points(*mid, g, Orientation::axial_horizontal, req.damage_threshold), g,
+                     whole, Orientation::axial_horizontal, 0, {0, 0.5, 0.5, 1}));
+      fig.panels.push_back(make_panel(format_time_us(last->time_s), last_points, g, whole,
+                                      Orientation::axial_horizontal, 0, {0.5, 0.5, 1, 1}));
     } else {
-      fig.panels.push_back(make_panel(format_time_us(last->time_s), last_points, g, whole, Orientation::axial_horizontal, 0, {0, 0.5, 1, 1}));
+      fig.panels.push_back(make_panel(format_time_us(last->time_s), last_points, g, whole,
+                                      Orientation::axial_horizontal, 0, {0, 0.5, 1, 1}));
     }
     const std::size_t rear = frame.rear_wall_index();
-    fig.panels.push_back(make_panel(fmt::format("rear wall '{}' close up, {}", frame.rear_wall().name, format_time_us(last->time_s)),
-                                    state_points(*last, g, Orientation::lateral_horizontal, req.damage_threshold), g,
-                                    layer_view(g, rear, Orientation::lateral_horizontal), Orientation::lateral_horizontal, 0,
-                                    {0, 0, 1, 0.5}));
+    fig.panels.push_back(
+        make_panel(fmt::format("rear wall '{}' close up, {}", frame.rear_wall().name,
+                               format_time_us(last->time_s)),
+                   state_points(*last, g, Orientation::lateral_horizontal, req.damage_threshold), g,
+                   layer_view(g, rear, Orientation::lateral_horizontal),
+                   Orientation::lateral_horizontal, 0, {0, 0, 1, 0.5}));
     const fs::path png = ctx.figures_dir / (req.prefix + "damage.png");
     try {
       render_panel_figure(fig, png);
       const double n = static_cast<double>(std::max<std::size_t>(counts.total(), 1));
-      ctx.add_figure({req.prefix + "damage",
-                      fmt::format("Damage in the shield: intact (grey), damaged (orange: damage ≥ {:g}, not failed) and "
-                                  "failed particles (blue: limiting specific dissipation, seed eq. 8){}; below, the rear "
-                                  "wall close up (lateral position across, the impact from the top). At {}: {:.1f} % "
-                                  "intact, {:.1f} % damaged, {:.1f} % failed of {} particles.",
-                                  req.damage_threshold, mid ? fmt::format(", at {} and {}", format_time_us(mid->time_s), format_time_us(last->time_s)) : "",
-                                  format_time_us(last->time_s), 100.0 * static_cast<double>(counts.intact) / n,
-                                  100.0 * static_cast<double>(counts.damaged) / n, 100.0 * static_cast<double>(counts.failed) / n,
-                                  counts.total()),
-                      png, {}, fig.width, fig.height});
+      ctx.add_figure(
+          {req.prefix + "damage",
+           fmt::format(
+               "Damage in the shield: intact (grey), damaged (orange: damage ≥ {:g}, not failed) "
+               "and "
+               "failed particles (blue: limiting specific dissipation, seed eq. 8){}; below, the "
+               "rear "
+               "wall close up (lateral position across, the impact from the top). At {}: {:.1f} % "
+               "intact, {:.1f} % damaged, {:.1f} % failed of {} particles.",
+               req.damage_threshold,
+               mid ? fmt::format(", at {} and {}", format_time_us(mid->time_s),
+                                 format_time_us(last->time_s))
+                   : "",
+               format_time_us(last->time_s), 100.0 * static_cast<double>(counts.intact) / n,
+               100.0 * static_cast<double>(counts.damaged) / n,
+               100.0 * static_cast<double>(counts.failed) / n, counts.total()),
+           png,
+           {},
+           fig.width,
+           fig.height});
     } catch (const std::exception& e) {
       ctx.notice(std::string("The damage figure could not be rendered: ") + e.what());
     }
@@ -621,44 +741,63 @@ void particle_figures(Context& ctx, const RunFigureRequest& req) {
     for (std::size_t k = 0; k < frame.layers.size(); ++k) {
       const auto it = materials.find(frame.layers[k].body);
       if (it == materials.end() || it->second.empty()) continue;
-      if (read_material_record(req.materials_dir, it->second).model == "composite_damage") composite_layers.push_back(k);
+      if (read_material_record(req.materials_dir, it->second).model == "composite_damage")
+        composite_layers.push_back(k);
     }
     if (!composite_layers.empty()) {
-      const bool has_fields = last->scalars.count("damage_x") != 0 && last->scalars.count("damage_y") != 0 &&
+      const bool has_fields = last->scalars.count("damage_x") != 0 &&
+                              last->scalars.count("damage_y") != 0 &&
                               last->scalars.count("damage_xy") != 0;
       if (!has_fields) {
-        ctx.notice("The run has composite layers but its snapshots carry no damage_x, damage_y, damage_xy: the "
-                   "damage-tensor figure is left out.");
+        ctx.notice(
+            "The run has composite layers but its snapshots carry no damage_x, damage_y, "
+            "damage_xy: the "
+            "damage-tensor figure is left out.");
       } else {
         for (std::size_t layer : composite_layers) {
           PanelFigure cf;
           cf.width = composite_width;
           cf.height = composite_height;
           const auto& lf = frame.layers[layer];
-          cf.title = fmt::format("Damage tensor of the composite layer '{}', {}", lf.name, format_time_us(last->time_s)) +
+          cf.title = fmt::format("Damage tensor of the composite layer '{}', {}", lf.name,
+                                 format_time_us(last->time_s)) +
                      (req.label.empty() ? std::string() : " — " + req.label);
           cf.scales.push_back(ContinuousScale{"damage (-)", 0.0, 1.0, ColourMap::viridis});
           const ViewBox view = layer_view(g, layer, Orientation::lateral_horizontal);
           const std::vector<std::pair<std::string, std::string>> components = {
-              {"damage_x", "ω_x (in-plane, laminate 1)"}, {"damage_y", "ω_y (through the thickness)"}, {"damage_xy", "|ω_xy| (shear)"}};
+              {"damage_x", "ω_x (in-plane, laminate 1)"},
+              {"damage_y", "ω_y (through the thickness)"},
+              {"damage_xy", "|ω_xy| (shear)"}};
           const auto viewports = grid_viewports(3, 1, 3);
           std::string maxima;
           for (std::size_t c = 0; c < components.size(); ++c) {
-            auto points = field_points(*last, g, Orientation::lateral_horizontal, components[c].first, {lf.body});
-            maxima += fmt::format("{}{} max {:.3g}", c ? ", " : "", components[c].first, max_value(points));
-            cf.panels.push_back(make_panel(components[c].second, std::move(points), g, view, Orientation::lateral_horizontal, 0, viewports[c]));
+            auto points = field_points(*last, g, Orientation::lateral_horizontal,
+                                       components[c].first, {lf.body});
+            maxima += fmt::format("{}{} max {:.3g}", c ? ", " : "", components[c].first,
+                                  max_value(points));
+            cf.panels.push_back(make_panel(components[c].second, std::move(points), g, view,
+                                           Orientation::lateral_horizontal, 0, viewports[c]));
           }
-          const std::string id = req.prefix + "composite_damage" + (composite_layers.size() > 1 ? "_" + safe_id(lf.name) : "");
+          const std::string id = req.prefix + "composite_damage" +
+                                 (composite_layers.size() > 1 ? "_" + safe_id(lf.name) : "");
           const fs::path cpng = ctx.figures_dir / (id + ".png");
           try {
             render_panel_figure(cf, cpng);
-            ctx.add_figure({id,
-                            fmt::format("Damage-tensor components of the composite layer '{}' at {} (seed eqs 10-11, "
-                                        "damage_x, damage_y, damage_xy in the section plane; layer close up, the impact "
-                                        "from the top): {}.", lf.name, format_time_us(last->time_s), maxima),
-                            cpng, {}, cf.width, cf.height});
+            ctx.add_figure(
+                {id,
+                 fmt::format(
+                     "Damage-tensor components of the composite layer '{}' at {} (seed eqs 10-11, "
+                     "damage_x, damage_y, damage_xy in the section plane; layer close up, the "
+                     "impact "
+                     "from the top): {}.",
+                     lf.name, format_time_us(last->time_s), maxima),
+                 cpng,
+                 {},
+                 cf.width,
+                 cf.height});
           } catch (const std::exception& e) {
-            ctx.notice(std::string("The composite damage figure could not be rendered: ") + e.what());
+            ctx.notice(std::string("The composite damage figure could not be rendered: ") +
+                       e.what());
           }
         }
       }
@@ -689,7 +828,8 @@ std::optional<std::string> build_of(const nlohmann::json& j) {
   const auto version = json_string(j, {"sphield_version"});
   if (!version || version->empty()) return std::nullopt;
   const auto revision = json_string(j, {"git_revision"});
-  return revision && !revision->empty() ? fmt::format("{} (git {})", *version, *revision) : *version;
+  return revision && !revision->empty() ? fmt::format("{} (git {})", *version, *revision)
+                                        : *version;
 }
 
 void run_versions(const RunInputs& run, BuildVersions& versions) {
@@ -712,15 +852,19 @@ void provenance_table(Context& ctx, const std::vector<std::pair<std::string, std
   Table t;
   t.caption = "Provenance";
   t.header = {"item", "value"};
-  t.rows.push_back({"report made by", fmt::format("sphield-report {} (git {})", SPHIELD_VERSION, SPHIELD_GIT_REVISION)});
+  t.rows.push_back({"report made by", fmt::format("sphield-report {} (git {})", SPHIELD_VERSION,
+                                                  SPHIELD_GIT_REVISION)});
   if (study) {
-    t.rows.push_back({"study run by", versions.study.empty() ? "- (study.json records no version)"
-                                                             : "sphield-study " + joined(versions.study)});
+    t.rows.push_back({"study run by", versions.study.empty()
+                                          ? "- (study.json records no version)"
+                                          : "sphield-study " + joined(versions.study)});
   }
-  t.rows.push_back({"runs solved by", versions.solve.empty() ? "- (summary.json records no version)"
-                                                             : "sphield-solve " + joined(versions.solve)});
-  t.rows.push_back({"runs post-processed by", versions.post.empty() ? "- (post.json records no version)"
-                                                                    : "sphield-post " + joined(versions.post)});
+  t.rows.push_back({"runs solved by", versions.solve.empty()
+                                          ? "- (summary.json records no version)"
+                                          : "sphield-solve " + joined(versions.solve)});
+  t.rows.push_back({"runs post-processed by", versions.post.empty()
+                                                  ? "- (post.json records no version)"
+                                                  : "sphield-post " + joined(versions.post)});
   for (const auto& e : extra) t.rows.push_back({e.first, e.second});
   t.rows.push_back({"input", fs::absolute(ctx.options.input).lexically_normal().string()});
   t.rows.push_back({"date", utc_now()});
@@ -736,13 +880,13 @@ void single_run_report(Context& ctx, const RunInputs& run) {
   std::string name = abs.filename().string();
   if (name.empty()) name = abs.parent_path().filename().string();
   // The case: from the first snapshot.
-  std::optional<geometry::Case> shield_case;
+  std::optional<core::Case> shield_case;
   std::string case_error = "the run has no snapshot";
   if (!run.snapshots.empty()) {
     try {
-      const auto first = geometry::read_particle_file(run.snapshots.front());
+      const auto first = core::read_particle_file(run.snapshots.front());
       fs::path materials = ctx.options.materials_dir;
-      if (materials.empty()) materials = geometry::find_materials_dir(run.snapshots.front());
+      if (materials.empty()) materials = core::find_materials_dir(run.snapshots.front());
       auto rc = read_run_case(first.case_toml, run.snapshots.front(), materials);
       shield_case = rc.shield_case;
       case_error = rc.error;
@@ -751,34 +895,39 @@ void single_run_report(Context& ctx, const RunInputs& run) {
     }
   }
   const fs::path materials_dir = !ctx.options.materials_dir.empty() ? ctx.options.materials_dir
-                                 : shield_case                     ? shield_case->materials_dir
-                                                                   : geometry::find_materials_dir(run.directory / "case.toml");
-  ctx.doc.title = "sphield report: run " + name + (shield_case ? " (" + shield_case->name + ")" : "");
+                                 : shield_case
+                                     ? shield_case->materials_dir
+                                     : core::find_materials_dir(run.directory / "case.toml");
+  ctx.doc.title =
+      "sphield report: run " + name + (shield_case ? " (" + shield_case->name + ")" : "");
 
   std::string label;
   if (shield_case) {
     const auto& p = shield_case->projectile;
-    label = fmt::format("{:.4g} mm {} at {:.4g} km/s, {:g}°", p.diameter_m * 1e3, p.material, p.velocity_m_s * 1e-3,
-                        p.angle_rad * rad_to_deg);
+    label = fmt::format("{:.4g} mm {} at {:.4g} km/s, {:g}°", p.diameter_m * 1e3, p.material,
+                        p.velocity_m_s * 1e-3, p.angle_rad * rad_to_deg);
   }
   ctx.doc.heading(2, "Verdict", "verdict");
   if (run.post) {
     const bool perforated = json_bool(*run.post, {"perforated"}).value_or(false);
     const std::string mode = mode_text(json_string(*run.post, {"failure_mode"}).value_or(""));
-    ctx.doc.paragraph(fmt::format("{}{}: the rear wall {} (failure mode: {}). Failure means perforation or detached "
-                                  "spall of the rear wall, the criterion of the ballistic limit equations.",
-                                  shield_case ? shield_case->name : name, label.empty() ? "" : ", " + label,
-                                  perforated ? "FAILED" : "held", mode));
+    ctx.doc.paragraph(fmt::format(
+        "{}{}: the rear wall {} (failure mode: {}). Failure means perforation or detached "
+        "spall of the rear wall, the criterion of the ballistic limit equations.",
+        shield_case ? shield_case->name : name, label.empty() ? "" : ", " + label,
+        perforated ? "FAILED" : "held", mode));
     if (run.solver_failed()) {
       const auto t = run.summary ? json_number(*run.summary, {"simulated_time_s"}) : std::nullopt;
-      ctx.notice(fmt::format("The solver stopped early ({}){}: the verdict covers only the simulated time and a "
-                             "\"held\" rear wall may yet fail.",
-                             run.status(), t ? fmt::format(" after {:.4g} µs", *t * 1e6) : std::string()));
+      ctx.notice(fmt::format(
+          "The solver stopped early ({}){}: the verdict covers only the simulated time and a "
+          "\"held\" rear wall may yet fail.",
+          run.status(), t ? fmt::format(" after {:.4g} µs", *t * 1e6) : std::string()));
     }
   } else {
     ctx.missing_headline = "the run has no verdict: post.json is missing or unreadable";
-    ctx.input_problem("No verdict: post.json is missing (run sphield-post " + run.directory.string() + " -o " +
-               (run.directory / "post.json").string() + ").");
+    ctx.input_problem("No verdict: post.json is missing (run sphield-post " +
+                      run.directory.string() + " -o " + (run.directory / "post.json").string() +
+                      ").");
   }
   for (const auto& m : run.missing) ctx.input_problem("Missing: " + m);
   RunRow row;
@@ -789,7 +938,8 @@ void single_run_report(Context& ctx, const RunInputs& run) {
     row.angle_deg = shield_case->projectile.angle_rad * rad_to_deg;
   }
   if (run.post) {
-    row.verdict = json_bool(*run.post, {"perforated"}).value_or(false) ? "perforated" : "not_perforated";
+    row.verdict =
+        json_bool(*run.post, {"perforated"}).value_or(false) ? "perforated" : "not_perforated";
     row.failure_mode = json_string(*run.post, {"failure_mode"}).value_or("");
   } else {
     row.verdict = run.solver_failed() ? "failed" : "unknown";
@@ -812,36 +962,45 @@ void single_run_report(Context& ctx, const RunInputs& run) {
   if (shield_case) {
     shield_tables(ctx, *shield_case, materials_dir, false);
   } else {
-    ctx.input_problem("The shield is not described: the case could not be read (" + case_error + ").");
+    ctx.input_problem("The shield is not described: the case could not be read (" + case_error +
+                      ").");
   }
   ctx.doc.heading(2, "Provenance", "provenance");
   BuildVersions versions;
   run_versions(run, versions);
   std::vector<std::pair<std::string, std::string>> extra = {{"run directory", abs.string()}};
-  if (shield_case) extra.push_back({"case", "the resolved case text stored in " + shield_case->source.string()});
+  if (shield_case)
+    extra.push_back({"case", "the resolved case text stored in " + shield_case->source.string()});
   provenance_table(ctx, extra, versions, false);
 }
 
 /// Whether two diameters are the same run's (the search rounds them to 6 digits).
-bool same_diameter(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), std::abs(b)); }
+bool same_diameter(double a, double b) {
+  return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), std::abs(b));
+}
 bool same_point(const StudyRun& r, const CurveRow& p) {
-  return std::abs(r.velocity_m_s - p.velocity_m_s) <= 1e-6 * std::max(1.0, std::abs(p.velocity_m_s)) &&
+  return std::abs(r.velocity_m_s - p.velocity_m_s) <=
+             1e-6 * std::max(1.0, std::abs(p.velocity_m_s)) &&
          std::abs(r.angle_deg - p.angle_deg) <= 1e-6;
 }
 
 void study_report(Context& ctx, const StudyInputs& study) {
   ctx.doc.title = "sphield report: ballistic limit study " + study.name;
   const StudyBle ble = study_ble(study);
-  const geometry::Case* base = study.base_case ? &*study.base_case : nullptr;
+  const core::Case* base = study.base_case ? &*study.base_case : nullptr;
 
   // Summary
   ctx.doc.heading(2, "Summary", "summary");
   int perforated = 0, held = 0, failed = 0, unfinished = 0;
   for (const auto& r : study.runs) {
-    if (r.verdict == "perforated") ++perforated;
-    else if (r.verdict == "not_perforated") ++held;
-    else if (r.verdict == "failed") ++failed;
-    else ++unfinished;
+    if (r.verdict == "perforated")
+      ++perforated;
+    else if (r.verdict == "not_perforated")
+      ++held;
+    else if (r.verdict == "failed")
+      ++failed;
+    else
+      ++unfinished;
   }
   int closed = 0;
   for (const auto& p : study.curve) closed += p.critical_diameter_m ? 1 : 0;
@@ -849,26 +1008,33 @@ void study_report(Context& ctx, const StudyInputs& study) {
   if (base != nullptr) {
     for (std::size_t i = 0; i < base->layers.size(); ++i) {
       const auto& l = base->layers[i];
-      shield_text += fmt::format("{}{} {:.4g} mm {}", i ? (fmt::format(", {:.4g} mm gap, ", l.gap_m * 1e3)) : "", l.name,
+      shield_text += fmt::format("{}{} {:.4g} mm {}",
+                                 i ? (fmt::format(", {:.4g} mm gap, ", l.gap_m * 1e3)) : "", l.name,
                                  l.thickness_m * 1e3, l.material);
     }
   }
-  ctx.doc.paragraph(fmt::format("Study '{}'{}. {} of {} points have a critical diameter; {} runs: {} perforated, {} not "
-                                "perforated, {} failed, {} unfinished. BLE: {}.",
-                                study.name, shield_text.empty() ? "" : " of the shield " + shield_text, closed,
-                                study.curve.size(), study.runs.size(), perforated, held, failed, unfinished,
-                                ble.source.empty() ? ble.label : ble.source));
+  ctx.doc.paragraph(fmt::format(
+      "Study '{}'{}. {} of {} points have a critical diameter; {} runs: {} perforated, {} not "
+      "perforated, {} failed, {} unfinished. BLE: {}.",
+      study.name, shield_text.empty() ? "" : " of the shield " + shield_text, closed,
+      study.curve.size(), study.runs.size(), perforated, held, failed, unfinished,
+      ble.source.empty() ? ble.label : ble.source));
   for (const auto& m : study.missing) ctx.input_problem("Missing: " + m);
   if (closed == 0) {
-    ctx.missing_headline = study.curve.empty()
-                               ? "the study has no curve yet (neither curve.csv nor study.json gives one)"
-                               : "no point of the curve has a critical diameter yet";
+    ctx.missing_headline =
+        study.curve.empty()
+            ? "the study has no curve yet (neither curve.csv nor study.json gives one)"
+            : "no point of the curve has a critical diameter yet";
   }
-  if (failed > 0) ctx.notice(fmt::format("{} run(s) failed; see the runs table for their messages.", failed));
-  if (unfinished > 0) ctx.notice(fmt::format("{} case(s) are unfinished (running or interrupted).", unfinished));
+  if (failed > 0)
+    ctx.notice(fmt::format("{} run(s) failed; see the runs table for their messages.", failed));
+  if (unfinished > 0)
+    ctx.notice(fmt::format("{} case(s) are unfinished (running or interrupted).", unfinished));
   if (study.study && json_bool(*study.study, {"non_monotonic"}).value_or(false)) {
-    ctx.notice("The verdicts are not monotonic in diameter at some point (a larger projectile held where a smaller one "
-               "perforated); study.json lists the inversions.");
+    ctx.notice(
+        "The verdicts are not monotonic in diameter at some point (a larger projectile held where "
+        "a smaller one "
+        "perforated); study.json lists the inversions.");
   }
 
   // The curve
@@ -878,7 +1044,9 @@ void study_report(Context& ctx, const StudyInputs& study) {
   plot.ble_label = ble.label;
   std::vector<double> angles;
   for (const auto& p : study.curve) {
-    if (std::none_of(angles.begin(), angles.end(), [&](double a) { return std::abs(a - p.angle_deg) < 1e-9; })) angles.push_back(p.angle_deg);
+    if (std::none_of(angles.begin(), angles.end(),
+                     [&](double a) { return std::abs(a - p.angle_deg) < 1e-9; }))
+      angles.push_back(p.angle_deg);
   }
   double v_min = 1e300, v_max = 0;
   for (const auto& p : study.curve) {
@@ -892,14 +1060,17 @@ void study_report(Context& ctx, const StudyInputs& study) {
       if (std::abs(p.angle_deg - a) > 1e-9) continue;
       s.points.push_back({p.velocity_m_s, p.critical_diameter_m, p.lower_m, p.upper_m});
     }
-    std::sort(s.points.begin(), s.points.end(), [](const auto& x, const auto& y) { return x.velocity_m_s < y.velocity_m_s; });
+    std::sort(s.points.begin(), s.points.end(),
+              [](const auto& x, const auto& y) { return x.velocity_m_s < y.velocity_m_s; });
     if (ble.model) {
       const double v0 = std::max(300.0, v_min - 1000.0), v1 = v_max + 1000.0;
-      s.ble = sample_ble(*ble.model, ble.projectile_density_kg_m3, a * std::numbers::pi / 180.0, v0, v1, 400);
+      s.ble = sample_ble(*ble.model, ble.projectile_density_kg_m3, a * std::numbers::pi / 180.0, v0,
+                         v1, 400);
       s.ble_dense = true;
     } else {
       for (const auto& p : study.curve) {
-        if (std::abs(p.angle_deg - a) <= 1e-9 && p.ble_diameter_m) s.ble.emplace_back(p.velocity_m_s, *p.ble_diameter_m);
+        if (std::abs(p.angle_deg - a) <= 1e-9 && p.ble_diameter_m)
+          s.ble.emplace_back(p.velocity_m_s, *p.ble_diameter_m);
       }
       std::sort(s.ble.begin(), s.ble.end());
     }
@@ -912,18 +1083,26 @@ void study_report(Context& ctx, const StudyInputs& study) {
       plot.failed_runs.emplace_back(r.velocity_m_s, r.diameter_m);
     }
   }
-  for (const auto& s : study.shots) plot.shots.push_back({s.velocity_m_s, s.diameter_m, s.test_perforated});
+  for (const auto& s : study.shots)
+    plot.shots.push_back({s.velocity_m_s, s.diameter_m, s.test_perforated});
   if (!ble.model && !ble.note.empty()) ctx.notice("BLE curve: " + ble.note + ".");
   try {
     std::string caption = fmt::format(
-        "Ballistic limit curve: the critical projectile diameter (the geometric mid of the final bisection bracket) "
-        "against the impact velocity, the error bars spanning the bracket from the largest diameter that held to the "
-        "smallest that failed the rear wall; the {} for the same shield {}; every run of the study as a grey marker "
+        "Ballistic limit curve: the critical projectile diameter (the geometric mid of the final "
+        "bisection bracket) "
+        "against the impact velocity, the error bars spanning the bracket from the largest "
+        "diameter that held to the "
+        "smallest that failed the rear wall; the {} for the same shield {}; every run of the study "
+        "as a grey marker "
         "(× rear wall failed, ○ held; runs without a verdict as pink stars)",
         ble.label, ble.model ? "drawn from the equation" : "at the study's points");
-    caption += "; a point with one bound only as a triangle (up: the critical diameter lies above the largest diameter "
-               "that held, down: below the smallest that failed)";
-    caption += study.shots.empty() ? "." : "; experimental shots on a close shield as black diamonds (filled: perforated, open: not perforated).";
+    caption +=
+        "; a point with one bound only as a triangle (up: the critical diameter lies above the "
+        "largest diameter "
+        "that held, down: below the smallest that failed)";
+    caption += study.shots.empty() ? "."
+                                   : "; experimental shots on a close shield as black diamonds "
+                                     "(filled: perforated, open: not perforated).";
     ctx.add_figure(plot_ballistic_limit(plot, ctx.figures_dir, "ballistic_limit", caption));
   } catch (const std::exception& e) {
     ctx.notice(std::string("The ballistic-limit figure is left out: ") + e.what());
@@ -931,9 +1110,11 @@ void study_report(Context& ctx, const StudyInputs& study) {
   if (ble.model) ctx.doc.paragraph("BLE: " + ble.note + ".");
 
   Table points;
-  points.caption = study.has_curve ? "Critical diameter per point (curve.csv)" : "Critical diameter per point (study.json)";
-  points.header = {"velocity (km/s)", "angle (deg)", "critical diameter (mm)", "bracket (mm)", "bracket width (%)",
-                   "runs", "BLE diameter (mm)", "simulated / BLE", "status"};
+  points.caption = study.has_curve ? "Critical diameter per point (curve.csv)"
+                                   : "Critical diameter per point (study.json)";
+  points.header = {"velocity (km/s)",   "angle (deg)",       "critical diameter (mm)",
+                   "bracket (mm)",      "bracket width (%)", "runs",
+                   "BLE diameter (mm)", "simulated / BLE",   "status"};
   points.numeric = {true, true, true, false, true, true, true, true, false};
   for (const auto& p : study.curve) {
     std::string status = "-";
@@ -946,32 +1127,41 @@ void study_report(Context& ctx, const StudyInputs& study) {
       }
     }
     std::optional<double> width, ratio;
-    if (p.lower_m && p.upper_m && *p.lower_m > 0) width = (*p.upper_m - *p.lower_m) / std::sqrt(*p.lower_m * *p.upper_m);
-    if (p.critical_diameter_m && p.ble_diameter_m && *p.ble_diameter_m > 0) ratio = *p.critical_diameter_m / *p.ble_diameter_m;
-    points.rows.push_back({format_number(p.velocity_m_s, 1e-3, 4), format_number(p.angle_deg, 1, 3),
-                           format_number(p.critical_diameter_m, 1e3, 4),
-                           format_number(p.lower_m, 1e3, 4) + " – " + format_number(p.upper_m, 1e3, 4),
-                           format_number(width, 100, 3), std::to_string(p.runs), format_number(p.ble_diameter_m, 1e3, 4),
-                           format_number(ratio, 1, 3), status});
+    if (p.lower_m && p.upper_m && *p.lower_m > 0)
+      width = (*p.upper_m - *p.lower_m) / std::sqrt(*p.lower_m * *p.upper_m);
+    if (p.critical_diameter_m && p.ble_diameter_m && *p.ble_diameter_m > 0)
+      ratio = *p.critical_diameter_m / *p.ble_diameter_m;
+    points.rows.push_back(
+        {format_number(p.velocity_m_s, 1e-3, 4), format_number(p.angle_deg, 1, 3),
+         format_number(p.critical_diameter_m, 1e3, 4),
+         format_number(p.lower_m, 1e3, 4) + " – " + format_number(p.upper_m, 1e3, 4),
+         format_number(width, 100, 3), std::to_string(p.runs),
+         format_number(p.ble_diameter_m, 1e3, 4), format_number(ratio, 1, 3), status});
   }
   if (!points.rows.empty()) ctx.doc.table(points);
 
   if (!study.shots.empty()) {
     ctx.doc.heading(2, "Test shots", "shots");
     if (study.shots_compared) {
-      ctx.doc.paragraph(fmt::format("{} shots on a shield close to the study's; {} compared (same projectile density, a "
-                                    "simulated verdict available), {} agree with the simulation.",
-                                    study.shots.size(), *study.shots_compared, study.shots_agreeing.value_or(0)));
+      ctx.doc.paragraph(fmt::format(
+          "{} shots on a shield close to the study's; {} compared (same projectile density, a "
+          "simulated verdict available), {} agree with the simulation.",
+          study.shots.size(), *study.shots_compared, study.shots_agreeing.value_or(0)));
     }
     Table t;
     t.caption = "Experimental shots (study.json overlay)";
-    t.header = {"shot", "source", "diameter (mm)", "velocity (km/s)", "angle (deg)", "test", "simulated", "agrees"};
+    t.header = {"shot",        "source", "diameter (mm)", "velocity (km/s)",
+                "angle (deg)", "test",   "simulated",     "agrees"};
     t.numeric = {false, false, true, true, true, false, false, false};
     for (const auto& s : study.shots) {
-      t.rows.push_back({s.shot_id, s.source, format_number(s.diameter_m, 1e3, 4), format_number(s.velocity_m_s, 1e-3, 4),
-                        format_number(s.angle_deg, 1, 3), s.test_perforated ? "perforated" : "not perforated",
-                        s.simulated_perforated ? (*s.simulated_perforated ? "perforated" : "not perforated") : "-",
-                        s.agrees ? (*s.agrees ? "yes" : "no") : (s.same_projectile_density ? "-" : "other projectile")});
+      t.rows.push_back({s.shot_id, s.source, format_number(s.diameter_m, 1e3, 4),
+                        format_number(s.velocity_m_s, 1e-3, 4), format_number(s.angle_deg, 1, 3),
+                        s.test_perforated ? "perforated" : "not perforated",
+                        s.simulated_perforated
+                            ? (*s.simulated_perforated ? "perforated" : "not perforated")
+                            : "-",
+                        s.agrees ? (*s.agrees ? "yes" : "no")
+                                 : (s.same_projectile_density ? "-" : "other projectile")});
     }
     ctx.doc.table(t);
   }
@@ -1003,7 +1193,8 @@ void study_report(Context& ctx, const StudyInputs& study) {
   std::vector<const StudyRun*> chosen;
   auto choose = [&](const StudyRun* r) {
     if (r != nullptr && std::find(chosen.begin(), chosen.end(), r) == chosen.end() &&
-        static_cast<int>(chosen.size()) < ctx.options.max_rendered_runs && r->run && !r->run->snapshots.empty()) {
+        static_cast<int>(chosen.size()) < ctx.options.max_rendered_runs && r->run &&
+        !r->run->snapshots.empty()) {
       chosen.push_back(r);
     }
   };
@@ -1027,15 +1218,19 @@ void study_report(Context& ctx, const StudyInputs& study) {
   if (chosen.empty()) {
     ctx.notice("No run has snapshots yet: no impact figures.");
   } else {
-    ctx.doc.paragraph(fmt::format("The runs that bound the bracket of each point (the smallest diameter that failed the "
-                                  "rear wall, the largest that held; the last run of a point without a bracket), up "
-                                  "to {} runs.", ctx.options.max_rendered_runs));
+    ctx.doc.paragraph(fmt::format(
+        "The runs that bound the bracket of each point (the smallest diameter that failed the "
+        "rear wall, the largest that held; the last run of a point without a bracket), up "
+        "to {} runs.",
+        ctx.options.max_rendered_runs));
   }
   for (const StudyRun* r : chosen) {
-    ctx.doc.heading(3, fmt::format("Run {}: {} at {}, {:g}° — {}{}", r->id, mm(r->diameter_m), km_s(r->velocity_m_s),
-                                   r->angle_deg, verdict_text(r->verdict),
-                                   r->failure_mode.empty() ? "" : " (" + mode_text(r->failure_mode) + ")"),
-                    "run-" + safe_id(r->id));
+    ctx.doc.heading(
+        3,
+        fmt::format("Run {}: {} at {}, {:g}° — {}{}", r->id, mm(r->diameter_m),
+                    km_s(r->velocity_m_s), r->angle_deg, verdict_text(r->verdict),
+                    r->failure_mode.empty() ? "" : " (" + mode_text(r->failure_mode) + ")"),
+        "run-" + safe_id(r->id));
     for (const auto& m : r->run->missing) ctx.input_problem("Run " + r->id + ": " + m);
     RunFigureRequest req;
     req.run = &*r->run;
@@ -1050,13 +1245,15 @@ void study_report(Context& ctx, const StudyInputs& study) {
   if (base != nullptr) {
     shield_tables(ctx, *base, study.materials_dir, true);
   } else {
-    ctx.input_problem("The shield is not described: the study's base case could not be read (" + study.base_case_error + ").");
+    ctx.input_problem("The shield is not described: the study's base case could not be read (" +
+                      study.base_case_error + ").");
   }
   if (study.study && study.study->contains("search") && (*study.study)["search"].is_object()) {
     Table t;
     t.caption = "Search settings (study.json)";
     t.header = {"setting", "value"};
-    for (const auto& [key, value] : (*study.study)["search"].items()) t.rows.push_back({key, value.dump()});
+    for (const auto& [key, value] : (*study.study)["search"].items())
+      t.rows.push_back({key, value.dump()});
     ctx.doc.table(t);
   }
 
@@ -1073,7 +1270,8 @@ void study_report(Context& ctx, const StudyInputs& study) {
     extra.push_back({"study file", json_string(*study.study, {"study_file"}).value_or("-")});
     extra.push_back({"base case", json_string(*study.study, {"case_file"}).value_or("-")});
     extra.push_back({"executor", json_string(*study.study, {"executor"}).value_or("-")});
-    if (auto w = json_number(*study.study, {"totals", "wall_seconds"})) extra.push_back({"study wall time", fmt::format("{:.4g} s", *w)});
+    if (auto w = json_number(*study.study, {"totals", "wall_seconds"}))
+      extra.push_back({"study wall time", fmt::format("{:.4g} s", *w)});
   }
   extra.push_back({"study directory", fs::absolute(study.directory).lexically_normal().string()});
   provenance_table(ctx, extra, versions, true);
@@ -1096,7 +1294,9 @@ void write_text(const fs::path& file, const std::string& text) {
   }
   std::error_code ec;
   fs::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " +
+                             ec.message());
 }
 
 }  // namespace
@@ -1109,24 +1309,29 @@ fs::path figures_directory_for(const fs::path& output_html) {
 ReportResult build_report(const ReportOptions& options) {
   std::error_code ec;
   if (!fs::is_directory(options.input, ec)) {
-    throw geometry::InputError(options.input.string() + ": no such directory (expected a study or run directory)");
+    throw core::InputError(options.input.string() +
+                           ": no such directory (expected a study or run directory)");
   }
   const bool is_run = is_run_directory(options.input);
   const bool is_study = is_study_directory(options.input);
   const bool is_validation = is_validation_directory(options.input);
   if (!is_run && !is_study && !is_validation) {
-    throw geometry::InputError(options.input.string() +
-                               ": neither a study directory (study.json, curve.csv, cases/), a run directory "
-                               "(summary.json, post.json, snapshots/) nor a validation directory (validation.json, "
-                               "shots/)");
+    throw core::InputError(
+        options.input.string() +
+        ": neither a study directory (study.json, curve.csv, cases/), a run directory "
+        "(summary.json, post.json, snapshots/) nor a validation directory (validation.json, "
+        "shots/)");
   }
   Context ctx{options, figures_directory_for(options.output_html), {}, {}, {}, {}, {}};
   fs::create_directories(ctx.figures_dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + ctx.figures_dir.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create " + ctx.figures_dir.string() + ": " + ec.message());
   if (is_validation && !is_run) {
-    const ValidationReport v = validation_report(options.input, ctx.figures_dir, ctx.doc, ctx.figures);
+    const ValidationReport v =
+        validation_report(options.input, ctx.figures_dir, ctx.doc, ctx.figures);
     ctx.notices.insert(ctx.notices.end(), v.notices.begin(), v.notices.end());
-    ctx.input_problems.insert(ctx.input_problems.end(), v.input_problems.begin(), v.input_problems.end());
+    ctx.input_problems.insert(ctx.input_problems.end(), v.input_problems.begin(),
+                              v.input_problems.end());
     ctx.missing_headline = v.missing_headline;
   } else if (is_study && !is_run) {
     study_report(ctx, load_study(options.input, options.materials_dir));
@@ -1135,10 +1340,12 @@ ReportResult build_report(const ReportOptions& options) {
   }
   ReportResult result;
   result.html = options.output_html;
-  result.markdown = options.output_html.parent_path() / (options.output_html.stem().string() + ".md");
+  result.markdown =
+      options.output_html.parent_path() / (options.output_html.stem().string() + ".md");
   result.figures_directory = ctx.figures_dir;
   write_text(result.html, to_html(ctx.doc));
-  const fs::path md_dir = result.markdown.parent_path().empty() ? fs::path(".") : result.markdown.parent_path();
+  const fs::path md_dir =
+      result.markdown.parent_path().empty() ? fs::path(".") : result.markdown.parent_path();
   write_text(result.markdown, to_markdown(ctx.doc, md_dir));
   result.figures = ctx.figures;
   result.notices = ctx.notices;

@@ -29,15 +29,15 @@ inline constexpr int damage_width = 1800, damage_height = 1150;
 inline constexpr int composite_width = 1800, composite_height = 1150;
 
 struct ReportOptions {
-  std::filesystem::path input;          // STUDY/ or RUN/
-  std::filesystem::path output_html;    // report.html (report.md is written beside it)
-  std::filesystem::path materials_dir;  // empty: the case's (geometry::find_materials_dir)
-  int sequence_panels = 6;              // snapshot times in the impact sequence, [4, 6]
-  int max_rendered_runs = 6;            // study: runs with particle figures
+  std::filesystem::path input;             // STUDY/ or RUN/
+  std::filesystem::path output_html;       // report.html (report.md is written beside it)
+  std::filesystem::path materials_dir;     // empty: the case's (core::find_materials_dir)
+  int sequence_panels = 6;                 // snapshot times in the impact sequence, [4, 6]
+  int max_rendered_runs = 6;               // study: runs with particle figures
   std::optional<double> damage_threshold;  // default: post.json's thresholds, else 0.9
-  bool render_particles = true;         // false: leave the VTK figures out
-  std::string no_render_reason;         // said in the report when they are left out
-  std::string command_line;             // for the provenance table
+  bool render_particles = true;            // false: leave the VTK figures out
+  std::string no_render_reason;            // said in the report when they are left out
+  std::string command_line;                // for the provenance table
   std::function<void(const std::string&)> progress;  // one line per figure written; may be empty
 };
 
@@ -46,14 +46,15 @@ struct ReportResult {
   std::filesystem::path markdown;
   std::filesystem::path figures_directory;
   std::vector<Figure> figures;
-  std::vector<std::string> notices;     // what the report says is missing or left out
-  std::vector<std::string> input_problems;  // those of the notices about missing or unreadable inputs
+  std::vector<std::string> notices;  // what the report says is missing or left out
+  std::vector<std::string>
+      input_problems;  // those of the notices about missing or unreadable inputs
   /// Non-empty when the headline cannot be given (a run's verdict: post.json; a study's
   /// critical diameters: curve.csv or study.json): why. The report is written all the same.
   std::string missing_headline;
 };
 
-/// Throws geometry::InputError when the input is neither a study nor a run directory, and
+/// Throws core::InputError when the input is neither a study nor a run directory, and
 /// std::runtime_error when the outputs cannot be written. Missing or failed parts of the inputs
 /// are reported in the document, not thrown.
 [[nodiscard]] ReportResult build_report(const ReportOptions& options);

@@ -1,14 +1,14 @@
 #include "reports/run_inputs.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <map>
 #include <sstream>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace sphield::reports {
 
@@ -61,23 +61,28 @@ bool RunInputs::solver_failed() const { return status().starts_with("failed"); }
 
 bool is_run_directory(const fs::path& directory) {
   std::error_code ec;
-  return fs::is_regular_file(directory / "summary.json", ec) || fs::is_regular_file(directory / "post.json", ec) ||
+  return fs::is_regular_file(directory / "summary.json", ec) ||
+         fs::is_regular_file(directory / "post.json", ec) ||
          fs::is_directory(directory / "snapshots", ec);
 }
 
 RunInputs load_run(const fs::path& directory) {
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) {
-    throw geometry::InputError(fmt::format("{}: not a run directory (no such folder)", directory.string()));
+    throw core::InputError(
+        fmt::format("{}: not a run directory (no such folder)", directory.string()));
   }
   RunInputs run;
   run.directory = directory;
-  run.summary = read_json(directory / "summary.json", "sphield-solve has not finished or did not run", run.missing);
-  run.post = read_json(directory / "post.json", "sphield-post has not been run on this run", run.missing);
+  run.summary = read_json(directory / "summary.json",
+                          "sphield-solve has not finished or did not run", run.missing);
+  run.post =
+      read_json(directory / "post.json", "sphield-post has not been run on this run", run.missing);
   const fs::path snapshots = directory / "snapshots";
   if (fs::is_directory(snapshots, ec)) {
     for (const auto& entry : fs::directory_iterator(snapshots, ec)) {
-      if (entry.is_regular_file() && entry.path().extension() == ".h5") run.snapshots.push_back(entry.path());
+      if (entry.is_regular_file() && entry.path().extension() == ".h5")
+        run.snapshots.push_back(entry.path());
     }
     std::sort(run.snapshots.begin(), run.snapshots.end());
   }
@@ -92,13 +97,15 @@ RunInputs load_run(const fs::path& directory) {
   return run;
 }
 
-std::optional<double> json_number(const nlohmann::json& j, std::initializer_list<const char*> path) {
+std::optional<double> json_number(const nlohmann::json& j,
+                                  std::initializer_list<const char*> path) {
   const nlohmann::json* node = find_path(j, path);
   if (node == nullptr || !node->is_number()) return std::nullopt;
   return node->get<double>();
 }
 
-std::optional<std::string> json_string(const nlohmann::json& j, std::initializer_list<const char*> path) {
+std::optional<std::string> json_string(const nlohmann::json& j,
+                                       std::initializer_list<const char*> path) {
   const nlohmann::json* node = find_path(j, path);
   if (node == nullptr || !node->is_string()) return std::nullopt;
   return node->get<std::string>();
@@ -110,14 +117,15 @@ std::optional<bool> json_bool(const nlohmann::json& j, std::initializer_list<con
   return node->get<bool>();
 }
 
-RunCase read_run_case(const std::string& case_toml, const fs::path& source, const fs::path& materials_dir) {
+RunCase read_run_case(const std::string& case_toml, const fs::path& source,
+                      const fs::path& materials_dir) {
   RunCase out;
   if (case_toml.empty()) {
     out.error = source.string() + " holds no case text (case_toml)";
     return out;
   }
   try {
-    out.shield_case = geometry::read_case_text(case_toml, source, {}, materials_dir);
+    out.shield_case = core::read_case_text(case_toml, source, {}, materials_dir);
   } catch (const std::exception& e) {
     out.error = e.what();
   }
@@ -135,16 +143,17 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 
 std::vector<DamageMapRow> read_damage_map_csv(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) throw geometry::InputError(file.string() + ": cannot open");
+  if (!in) throw core::InputError(file.string() + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) throw geometry::InputError(file.string() + ": empty file");
+  if (!std::getline(in, line)) throw core::InputError(file.string() + ": empty file");
   const auto header = split_csv_line(line);
   std::map<std::string, std::size_t> column;
   for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  const char* names[] = {"lateral_min_m", "lateral_max_m", "particles", "mass_kg",
+  const char* names[] = {"lateral_min_m",   "lateral_max_m",    "particles",   "mass_kg",
                          "failed_fraction", "damaged_fraction", "mean_damage", "max_damage"};
   for (const char* n : names) {
-    if (column.count(n) == 0) throw geometry::InputError(fmt::format("{}:1: no column '{}'", file.string(), n));
+    if (column.count(n) == 0)
+      throw core::InputError(fmt::format("{}:1: no column '{}'", file.string(), n));
   }
   std::vector<DamageMapRow> rows;
   int number = 1;
@@ -155,11 +164,13 @@ std::vector<DamageMapRow> read_damage_map_csv(const fs::path& file) {
     double v[8];
     for (int k = 0; k < 8; ++k) {
       const std::size_t c = column[names[k]];
-      if (c >= fields.size()) throw geometry::InputError(fmt::format("{}:{}: too few fields", file.string(), number));
+      if (c >= fields.size())
+        throw core::InputError(fmt::format("{}:{}: too few fields", file.string(), number));
       const std::string& text = fields[c];
       const auto result = std::from_chars(text.data(), text.data() + text.size(), v[k]);
       if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
-        throw geometry::InputError(fmt::format("{}:{}: column '{}' = '{}': not a number", file.string(), number, names[k], text));
+        throw core::InputError(fmt::format("{}:{}: column '{}' = '{}': not a number", file.string(),
+                                           number, names[k], text));
       }
     }
     rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]});

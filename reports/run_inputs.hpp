@@ -3,18 +3,17 @@
 //   RUN/summary.json               sphield-solve's summary (status, energy, wall time, ...)
 //   RUN/post.json                  sphield-post's verdict and metrics
 //   RUN/post/rear_wall_damage.csv  the rear wall's damage map at the last snapshot
-//   RUN/snapshots/NNNNNN.h5        particle snapshots (geometry/particle_file.hpp)
+//   RUN/snapshots/NNNNNN.h5        particle snapshots (core/particle_file.hpp)
 // Everything is optional: what is missing or unreadable is recorded, one sentence each, so the
 // report can say so instead of failing.
 #include <filesystem>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "geometry/case.hpp"
+#include "core/case.hpp"
 
 namespace sphield::reports {
 
@@ -32,7 +31,7 @@ struct RunInputs {
   [[nodiscard]] bool solver_failed() const;
 };
 
-/// Reads what exists of RUN. Throws geometry::InputError only when `directory` is not a folder.
+/// Reads what exists of RUN. Throws core::InputError only when `directory` is not a folder.
 [[nodiscard]] RunInputs load_run(const std::filesystem::path& directory);
 
 /// Whether a folder looks like a run directory (summary.json, post.json or snapshots/).
@@ -40,17 +39,21 @@ struct RunInputs {
 
 /// A number inside a JSON object by key path ({"rear_wall", "hole_diameter_m"}); nothing when a
 /// key is missing or the value is not a number.
-[[nodiscard]] std::optional<double> json_number(const nlohmann::json& j, std::initializer_list<const char*> path);
-[[nodiscard]] std::optional<std::string> json_string(const nlohmann::json& j, std::initializer_list<const char*> path);
-[[nodiscard]] std::optional<bool> json_bool(const nlohmann::json& j, std::initializer_list<const char*> path);
+[[nodiscard]] std::optional<double> json_number(const nlohmann::json& j,
+                                                std::initializer_list<const char*> path);
+[[nodiscard]] std::optional<std::string> json_string(const nlohmann::json& j,
+                                                     std::initializer_list<const char*> path);
+[[nodiscard]] std::optional<bool> json_bool(const nlohmann::json& j,
+                                            std::initializer_list<const char*> path);
 
 /// The case a run was made from: the resolved case text stored in a snapshot (case_toml), read
-/// with geometry::read_case_text and the given materials folder.
+/// with core::read_case_text and the given materials folder.
 struct RunCase {
-  std::optional<geometry::Case> shield_case;
-  std::string error;   // why there is none
+  std::optional<core::Case> shield_case;
+  std::string error;  // why there is none
 };
-[[nodiscard]] RunCase read_run_case(const std::string& case_toml, const std::filesystem::path& source,
+[[nodiscard]] RunCase read_run_case(const std::string& case_toml,
+                                    const std::filesystem::path& source,
                                     const std::filesystem::path& materials_dir);
 
 /// One bin of post/rear_wall_damage.csv (postproc/damage_map.hpp).
@@ -64,7 +67,7 @@ struct DamageMapRow {
   double mean_damage = 0;
   double max_damage = 0;
 };
-/// Reads the damage-map CSV by column name. Throws geometry::InputError naming the file and line
+/// Reads the damage-map CSV by column name. Throws core::InputError naming the file and line
 /// for a missing column or an unreadable number.
 [[nodiscard]] std::vector<DamageMapRow> read_damage_map_csv(const std::filesystem::path& file);
 

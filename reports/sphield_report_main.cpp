@@ -9,16 +9,16 @@
 // with -q). Exit status: 0 done; 2 bad input (one line "error: ...", nothing written) or a report
 // written without its headline (the run's verdict, the study's critical diameters) because the
 // inputs lack it (the last line "error: ..." says why); 1 other failures.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <string>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "reports/display.hpp"
 #include "reports/report_builder.hpp"
 #include "reports/run_inputs.hpp"
@@ -31,17 +31,18 @@ namespace fs = std::filesystem;
 namespace rep = sphield::reports;
 
 int run(int argc, char** argv) {
-  CLI::App app{"sphield-report: the design-review report of a ballistic-limit study (sphield-study's\n"
-               "output folder) or of one impact run (sphield-solve's, with sphield-post's post.json):\n"
-               "report.html (self-contained), report.md and the figures in <report>_files/.\n"
-               "Figures: ballistic limit curve vs the BLE (gnuplot); impact sequence and damage\n"
-               "states (VTK off-screen; restarts under xvfb-run when DISPLAY is unset);\n"
-               "rear-wall damage map and history (gnuplot).\n"
-               "Missing or unreadable inputs are said in the report and on stderr (warning: ...).\n"
-               "Exit status: 0 done; 2 bad input (nothing written), or the report was written\n"
-               "without its headline (the run's verdict, the study's critical diameters) because\n"
-               "the inputs lack it; 1 other failures.",
-               "sphield-report"};
+  CLI::App app{
+      "sphield-report: the design-review report of a ballistic-limit study (sphield-study's\n"
+      "output folder) or of one impact run (sphield-solve's, with sphield-post's post.json):\n"
+      "report.html (self-contained), report.md and the figures in <report>_files/.\n"
+      "Figures: ballistic limit curve vs the BLE (gnuplot); impact sequence and damage\n"
+      "states (VTK off-screen; restarts under xvfb-run when DISPLAY is unset);\n"
+      "rear-wall damage map and history (gnuplot).\n"
+      "Missing or unreadable inputs are said in the report and on stderr (warning: ...).\n"
+      "Exit status: 0 done; 2 bad input (nothing written), or the report was written\n"
+      "without its headline (the run's verdict, the study's critical diameters) because\n"
+      "the inputs lack it; 1 other failures.",
+      "sphield-report"};
   fs::path input;
   fs::path output = "report.html";
   rep::ReportOptions options;
@@ -49,24 +50,30 @@ int run(int argc, char** argv) {
   bool no_render = false;
   bool quiet = false;
   app.add_option("INPUT", input,
-                 "Study directory (STUDY/) or run directory (RUN/, or a case folder holding run/)")->required();
-  app.add_option("-o,--output", output, "The HTML report to write; report.md and the figures folder go beside it")
+                 "Study directory (STUDY/) or run directory (RUN/, or a case folder holding run/)")
+      ->required();
+  app.add_option("-o,--output", output,
+                 "The HTML report to write; report.md and the figures folder go beside it")
       ->capture_default_str();
-  app.add_option("--materials", options.materials_dir,
-                 "Material library folder (default: the case's, $SPHIELD_MATERIALS, or the installed one)");
+  app.add_option(
+      "--materials", options.materials_dir,
+      "Material library folder (default: the case's, $SPHIELD_MATERIALS, or the installed one)");
   app.add_option("--panels", options.sequence_panels, "Snapshot times in the impact sequence")
       ->check(CLI::Range(4, 6))
       ->capture_default_str();
-  app.add_option("--max-run-figures", options.max_rendered_runs,
-                 "Study: the most runs that get particle figures (those bounding each bracket first)")
+  app.add_option(
+         "--max-run-figures", options.max_rendered_runs,
+         "Study: the most runs that get particle figures (those bounding each bracket first)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   app.add_option("--damage-threshold", threshold,
-                 "Damage at which a particle counts as damaged in the figures (default: post.json's, else 0.9)")
+                 "Damage at which a particle counts as damaged in the figures (default: "
+                 "post.json's, else 0.9)")
       ->check(CLI::Range(1e-6, 1.0));
   app.add_flag("--no-render", no_render, "Leave out the VTK particle figures (no X server needed)");
   app.add_flag("-q,--quiet", quiet, "Print only warnings and errors");
-  app.set_version_flag("--version", std::string("sphield-report ") + SPHIELD_VERSION + " (" + SPHIELD_GIT_REVISION + ")");
+  app.set_version_flag("--version", std::string("sphield-report ") + SPHIELD_VERSION + " (" +
+                                        SPHIELD_GIT_REVISION + ")");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -76,39 +83,45 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-report --help)\n", sphield::geometry::one_line(e.what()));
+    fmt::print(stderr, "error: {} (see sphield-report --help)\n",
+               sphield::core::one_line(e.what()));
     return 2;
   }
 
   // Bad input is reported before any X server is started.
   std::error_code ec;
-  if (!fs::is_directory(input, ec)) throw sphield::geometry::InputError(input.string() + ": no such directory");
+  if (!fs::is_directory(input, ec))
+    throw sphield::core::InputError(input.string() + ": no such directory");
   // A case folder (sphield-run's RUN/, a study's cases/<id>/) reports the run inside it, run/.
   if (!rep::is_study_directory(input) && !rep::is_run_directory(input) &&
       rep::is_run_directory(input / "run")) {
     input /= "run";
   }
-  if (!rep::is_study_directory(input) && !rep::is_run_directory(input) && !rep::is_validation_directory(input)) {
-    throw sphield::geometry::InputError(input.string() +
-                                        ": neither a study directory (study.json, curve.csv, cases/), a run "
-                                        "directory (summary.json, post.json, snapshots/) nor a validation directory "
-                                        "(validation.json, shots/)");
+  if (!rep::is_study_directory(input) && !rep::is_run_directory(input) &&
+      !rep::is_validation_directory(input)) {
+    throw sphield::core::InputError(
+        input.string() +
+        ": neither a study directory (study.json, curve.csv, cases/), a run "
+        "directory (summary.json, post.json, snapshots/) nor a validation directory "
+        "(validation.json, shots/)");
   }
   if (output.extension() != ".html" && output.extension() != ".htm") {
-    throw sphield::geometry::InputError("output '" + output.string() + "' must end in .html");
+    throw sphield::core::InputError("output '" + output.string() + "' must end in .html");
   }
   if (const auto parent = output.parent_path(); !parent.empty() && !fs::is_directory(parent, ec)) {
-    throw sphield::geometry::InputError("output folder '" + parent.string() + "' does not exist");
+    throw sphield::core::InputError("output folder '" + parent.string() + "' does not exist");
   }
   if (!options.materials_dir.empty() && !fs::is_directory(options.materials_dir, ec)) {
-    throw sphield::geometry::InputError("--materials '" + options.materials_dir.string() + "': no such directory");
+    throw sphield::core::InputError("--materials '" + options.materials_dir.string() +
+                                    "': no such directory");
   }
 
   options.render_particles = !no_render;
   if (options.render_particles && !rep::display_available()) {
     // Returns only when it could not restart under xvfb-run.
     options.no_render_reason = rep::reexec_under_xvfb(argc, argv);
-    if (!quiet) fmt::print(stderr, "warning: {}; particle figures left out\n", options.no_render_reason);
+    if (!quiet)
+      fmt::print(stderr, "warning: {}; particle figures left out\n", options.no_render_reason);
   }
   options.input = input;
   options.output_html = output;
@@ -131,8 +144,8 @@ int run(int argc, char** argv) {
     }
   }
   if (!quiet) {
-    fmt::print(stderr, "wrote {} and {} with {} figures in {}\n", result.html.string(), result.markdown.string(),
-               result.figures.size(), result.figures_directory.string());
+    fmt::print(stderr, "wrote {} and {} with {} figures in {}\n", result.html.string(),
+               result.markdown.string(), result.figures.size(), result.figures_directory.string());
   }
   if (!result.missing_headline.empty()) {
     fmt::print(stderr, "error: {}: {}; {} was written with what could be read\n", input.string(),
@@ -147,11 +160,11 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const sphield::geometry::InputError& e) {
-    fmt::print(stderr, "error: {}\n", sphield::geometry::one_line(e.what()));
+  } catch (const sphield::core::InputError& e) {
+    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", sphield::geometry::one_line(e.what()));
+    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
     return 1;
   }
 }

@@ -1,13 +1,13 @@
 #include "reports/study_inputs.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <fstream>
 #include <map>
 #include <set>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace sphield::reports {
 
@@ -21,7 +21,8 @@ std::optional<double> parse_optional_number(const std::string& text, const fs::p
   double v = 0;
   const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
   if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
-    throw geometry::InputError(fmt::format("{}:{}: column '{}' = '{}': not a number", file.string(), line, column, text));
+    throw core::InputError(
+        fmt::format("{}:{}: column '{}' = '{}': not a number", file.string(), line, column, text));
   }
   return v;
 }
@@ -34,14 +35,16 @@ std::optional<double> optional_json_number(const nlohmann::json& j, const char* 
 
 std::vector<CurveRow> read_curve_csv(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) throw geometry::InputError(file.string() + ": cannot open");
+  if (!in) throw core::InputError(file.string() + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) throw geometry::InputError(file.string() + ": empty file");
+  if (!std::getline(in, line)) throw core::InputError(file.string() + ": empty file");
   const auto header = split_csv_line(line);
   std::map<std::string, std::size_t> column;
   for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  for (const char* n : {"velocity_m_s", "angle_deg", "critical_diameter_m", "lower_m", "upper_m", "runs", "ble_diameter_m"}) {
-    if (column.count(n) == 0) throw geometry::InputError(fmt::format("{}:1: no column '{}'", file.string(), n));
+  for (const char* n : {"velocity_m_s", "angle_deg", "critical_diameter_m", "lower_m", "upper_m",
+                        "runs", "ble_diameter_m"}) {
+    if (column.count(n) == 0)
+      throw core::InputError(fmt::format("{}:1: no column '{}'", file.string(), n));
   }
   std::vector<CurveRow> rows;
   int number = 1;
@@ -50,11 +53,15 @@ std::vector<CurveRow> read_curve_csv(const fs::path& file) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     auto fields = split_csv_line(line);
     fields.resize(std::max(fields.size(), header.size()));
-    auto field = [&](const char* n) { return parse_optional_number(fields[column[n]], file, number, n); };
+    auto field = [&](const char* n) {
+      return parse_optional_number(fields[column[n]], file, number, n);
+    };
     CurveRow row;
     const auto v = field("velocity_m_s");
     const auto a = field("angle_deg");
-    if (!v || !a) throw geometry::InputError(fmt::format("{}:{}: velocity_m_s and angle_deg are required", file.string(), number));
+    if (!v || !a)
+      throw core::InputError(
+          fmt::format("{}:{}: velocity_m_s and angle_deg are required", file.string(), number));
     row.velocity_m_s = *v;
     row.angle_deg = *a;
     row.critical_diameter_m = field("critical_diameter_m");
@@ -69,19 +76,22 @@ std::vector<CurveRow> read_curve_csv(const fs::path& file) {
 
 bool is_study_directory(const fs::path& directory) {
   std::error_code ec;
-  return fs::is_regular_file(directory / "study.json", ec) || fs::is_regular_file(directory / "curve.csv", ec) ||
+  return fs::is_regular_file(directory / "study.json", ec) ||
+         fs::is_regular_file(directory / "curve.csv", ec) ||
          fs::is_directory(directory / "cases", ec);
 }
 
 StudyInputs load_study(const fs::path& directory, const fs::path& materials_dir) {
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) {
-    throw geometry::InputError(fmt::format("{}: not a study directory (no such folder)", directory.string()));
+    throw core::InputError(
+        fmt::format("{}: not a study directory (no such folder)", directory.string()));
   }
   StudyInputs s;
   s.directory = directory;
   s.name = fs::absolute(directory).lexically_normal().filename().string();
-  if (s.name.empty()) s.name = fs::absolute(directory).lexically_normal().parent_path().filename().string();
+  if (s.name.empty())
+    s.name = fs::absolute(directory).lexically_normal().parent_path().filename().string();
 
   if (fs::is_regular_file(directory / "study.toml", ec)) s.study_toml = directory / "study.toml";
 
@@ -107,7 +117,7 @@ StudyInputs load_study(const fs::path& directory, const fs::path& materials_dir)
     try {
       s.curve = read_curve_csv(curve);
       s.has_curve = true;
-    } catch (const geometry::InputError& e) {
+    } catch (const core::InputError& e) {
       s.missing.push_back(std::string("curve.csv is unreadable: ") + e.what());
     }
   } else {
@@ -125,7 +135,8 @@ StudyInputs load_study(const fs::path& directory, const fs::path& materials_dir)
       row.ble_diameter_m = optional_json_number(p, "ble_diameter_m");
       s.curve.push_back(row);
     }
-    if (!s.curve.empty()) s.missing.push_back("the curve is taken from study.json's points instead.");
+    if (!s.curve.empty())
+      s.missing.push_back("the curve is taken from study.json's points instead.");
   }
 
   // Runs
@@ -220,9 +231,9 @@ StudyInputs load_study(const fs::path& directory, const fs::path& materials_dir)
   }
   s.materials_dir = materials_dir;
   if (!case_file.empty()) {
-    if (s.materials_dir.empty()) s.materials_dir = geometry::find_materials_dir(case_file);
+    if (s.materials_dir.empty()) s.materials_dir = core::find_materials_dir(case_file);
     try {
-      s.base_case = geometry::read_case(case_file, case_set, s.materials_dir);
+      s.base_case = core::read_case(case_file, case_set, s.materials_dir);
     } catch (const std::exception& e) {
       s.base_case_error = e.what();
     }
@@ -231,7 +242,9 @@ StudyInputs load_study(const fs::path& directory, const fs::path& materials_dir)
   }
   if (s.materials_dir.empty()) {
     const char* env = std::getenv("SPHIELD_MATERIALS");
-    s.materials_dir = env != nullptr && *env != '\0' ? fs::path(env) : geometry::find_materials_dir(directory / "study.toml");
+    s.materials_dir = env != nullptr && *env != '\0'
+                          ? fs::path(env)
+                          : core::find_materials_dir(directory / "study.toml");
   }
   return s;
 }

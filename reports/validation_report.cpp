@@ -1,11 +1,11 @@
 #include "reports/validation_report.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <map>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "reports/plots.hpp"
 #include "reports/text_format.hpp"
@@ -30,21 +30,26 @@ void confusion_table(Document& doc, const std::string& caption, const nlohmann::
   t.caption = caption;
   t.header = {"", "test: perforated", "test: held"};
   t.numeric = {false, true, true};
-  t.rows.push_back({"predicted perforated", text_of(c, "true_positive"), text_of(c, "false_positive")});
+  t.rows.push_back(
+      {"predicted perforated", text_of(c, "true_positive"), text_of(c, "false_positive")});
   t.rows.push_back({"predicted held", text_of(c, "false_negative"), text_of(c, "true_negative")});
-  if (c.value("undecided", 0) > 0) t.rows.push_back({"no verdict (counted wrong)", "", text_of(c, "undecided")});
+  if (c.value("undecided", 0) > 0)
+    t.rows.push_back({"no verdict (counted wrong)", "", text_of(c, "undecided")});
   doc.table(t);
 }
 
-void share_table(Document& doc, const std::string& caption, const std::string& first, const nlohmann::json& groups) {
+void share_table(Document& doc, const std::string& caption, const std::string& first,
+                 const nlohmann::json& groups) {
   Table t;
   t.caption = caption;
   t.header = {first, "shots", "simulation right", "BLE right"};
   t.numeric = {false, true, true, true};
   for (const auto& [name, g] : groups.items()) {
-    t.rows.push_back({name, text_of(g, "shots"),
-                      fmt::format("{} ({})", text_of(g, "simulation_right"), percent(g["simulation_share_right"])),
-                      fmt::format("{} ({})", text_of(g, "ble_right"), percent(g["ble_share_right"]))});
+    t.rows.push_back(
+        {name, text_of(g, "shots"),
+         fmt::format("{} ({})", text_of(g, "simulation_right"),
+                     percent(g["simulation_share_right"])),
+         fmt::format("{} ({})", text_of(g, "ble_right"), percent(g["ble_share_right"]))});
   }
   if (!t.rows.empty()) doc.table(t);
 }
@@ -85,43 +90,49 @@ ValidationReport validation_report(const fs::path& dir, const fs::path& figures_
     problem("no shot has a result yet: the share right cannot be given");
   } else {
     doc.paragraph(fmt::format(
-        "On {} real test shots the simulation's rear-wall verdict was right for {} ({}); the Christiansen "
+        "On {} real test shots the simulation's rear-wall verdict was right for {} ({}); the "
+        "Christiansen "
         "Whipple BLE on the same shots for {} ({}). Runs that gave no verdict: {} (counted wrong).",
-        text_of(sim, "shots"), text_of(sim, "right"), percent(sim["share_right"]), text_of(ble, "right"),
-        percent(ble["share_right"]), text_of(sim, "undecided")));
+        text_of(sim, "shots"), text_of(sim, "right"), percent(sim["share_right"]),
+        text_of(ble, "right"), percent(ble["share_right"]), text_of(sim, "undecided")));
   }
   if (counts.value("pending", 0) > 0) {
-    const std::string text = fmt::format("{} of {} planned shots have no result yet (the validation is unfinished "
-                                         "or was stopped); the figures cover the {} finished",
-                                         counts.value("pending", 0), counts.value("planned", 0), finished);
+    const std::string text = fmt::format(
+        "{} of {} planned shots have no result yet (the validation is unfinished "
+        "or was stopped); the figures cover the {} finished",
+        counts.value("pending", 0), counts.value("planned", 0), finished);
     doc.notice(text);
     r.notices.push_back(text);
   }
-  doc.bullets({fmt::format("test database: {}", text_of(j, "tests_csv")),
-               fmt::format("shots planned {}, finished {}, skipped {} (listed below)", text_of(counts, "planned"),
-                           finished, text_of(counts, "skipped")),
-               fmt::format("resolution: {} particles through the bumper; end time {} x transit + {} us",
-                           text_of(j["settings"], "bumper_particles"), text_of(j["settings"], "transit_factor"),
-                           format_number(j["settings"].value("after_arrival_s", 0.0), 1e6, 3))});
+  doc.bullets(
+      {fmt::format("test database: {}", text_of(j, "tests_csv")),
+       fmt::format("shots planned {}, finished {}, skipped {} (listed below)",
+                   text_of(counts, "planned"), finished, text_of(counts, "skipped")),
+       fmt::format("resolution: {} particles through the bumper; end time {} x transit + {} us",
+                   text_of(j["settings"], "bumper_particles"),
+                   text_of(j["settings"], "transit_factor"),
+                   format_number(j["settings"].value("after_arrival_s", 0.0), 1e6, 3))});
 
   ValidationPlot plot;
-  plot.title = fmt::format("Test shots against the BLE: simulation right on {} of {}", text_of(sim, "right"),
-                           text_of(sim, "shots"));
+  plot.title = fmt::format("Test shots against the BLE: simulation right on {} of {}",
+                           text_of(sim, "right"), text_of(sim, "shots"));
   for (const auto& s : j["shots"]) {
     ValidationMarker m;
     m.velocity_m_s = s.value("velocity_m_s", 0.0);
     m.d_over_dc = s.value("d_over_dc_ble", 0.0);
     m.test_perforated = s.value("test_verdict", "") == "perforated";
-    if (s.contains("right") && s.value("simulated_verdict", "") != "undecided") m.right = s["right"].get<bool>();
+    if (s.contains("right") && s.value("simulated_verdict", "") != "undecided")
+      m.right = s["right"].get<bool>();
     plot.shots.push_back(m);
   }
   doc.heading(2, "Shots against the BLE", "validation-figure");
   if (!plot.shots.empty()) {
     try {
-      Figure f = plot_validation(plot, figures_dir, "validation",
-                                 "Each test shot at its velocity and its diameter over the BLE's critical diameter "
-                                 "(above 1 the BLE says perforated); triangles up: the test perforated, down: it "
-                                 "held; green: the simulation agreed, red: it did not, grey: no simulated verdict.");
+      Figure f = plot_validation(
+          plot, figures_dir, "validation",
+          "Each test shot at its velocity and its diameter over the BLE's critical diameter "
+          "(above 1 the BLE says perforated); triangles up: the test perforated, down: it "
+          "held; green: the simulation agreed, red: it did not, grey: no simulated verdict.");
       doc.figure(f);
       figures.push_back(f);
     } catch (const std::exception& e) {
@@ -135,24 +146,28 @@ ValidationReport validation_report(const fs::path& dir, const fs::path& figures_
   confusion_table(doc, "BLE (Christiansen 1993 Whipple equation) on the same shots", ble);
   doc.heading(2, "By series and by velocity regime", "validation-groups");
   share_table(doc, "Share right by test series", "series", j["by_series"]);
-  share_table(doc, "Share right by the BLE's velocity regime (normal velocity: ballistic <= 3 km/s, "
-                   "intermediate 3-7 km/s, hypervelocity >= 7 km/s)",
+  share_table(doc,
+              "Share right by the BLE's velocity regime (normal velocity: ballistic <= 3 km/s, "
+              "intermediate 3-7 km/s, hypervelocity >= 7 km/s)",
               "regime", j["by_regime"]);
 
   doc.heading(2, "Shots", "validation-shots");
   Table t;
-  t.caption = "Every planned shot (VAL/cases/<shot>/ holds its run, VAL/shots/<shot>.toml its case)";
-  t.header = {"shot", "series", "v (km/s)", "d (mm)", "d / d_c(BLE)", "test", "simulated", "BLE", "right",
-              "wall (s)"};
+  t.caption =
+      "Every planned shot (VAL/cases/<shot>/ holds its run, VAL/shots/<shot>.toml its case)";
+  t.header = {"shot", "series",    "v (km/s)", "d (mm)", "d / d_c(BLE)",
+              "test", "simulated", "BLE",      "right",  "wall (s)"};
   t.numeric = {false, false, true, true, true, false, false, false, false, true};
   for (const auto& s : j["shots"]) {
     const bool has = s.contains("simulated_verdict") && !s["simulated_verdict"].is_null();
-    t.rows.push_back({text_of(s, "id"), text_of(s, "series"), format_number(s.value("velocity_m_s", 0.0), 1e-3, 4),
-                      format_number(s.value("diameter_m", 0.0), 1e3, 4), format_number(s.value("d_over_dc_ble", 0.0), 1, 3),
-                      text_of(s, "test_verdict"), has ? text_of(s, "simulated_verdict") : "(not run yet)",
-                      text_of(s, "ble_verdict"),
-                      s.contains("right") ? (s["right"].get<bool>() ? "yes" : "no") : "-",
-                      s.contains("wall_seconds") ? format_number(s["wall_seconds"].get<double>(), 1, 3) : "-"});
+    t.rows.push_back(
+        {text_of(s, "id"), text_of(s, "series"),
+         format_number(s.value("velocity_m_s", 0.0), 1e-3, 4),
+         format_number(s.value("diameter_m", 0.0), 1e3, 4),
+         format_number(s.value("d_over_dc_ble", 0.0), 1, 3), text_of(s, "test_verdict"),
+         has ? text_of(s, "simulated_verdict") : "(not run yet)", text_of(s, "ble_verdict"),
+         s.contains("right") ? (s["right"].get<bool>() ? "yes" : "no") : "-",
+         s.contains("wall_seconds") ? format_number(s["wall_seconds"].get<double>(), 1, 3) : "-"});
   }
   doc.table(t);
   if (!j["skipped"].empty()) {
@@ -160,12 +175,15 @@ ValidationReport validation_report(const fs::path& dir, const fs::path& figures_
     sk.caption = "Shots left out";
     sk.header = {"line", "shot", "reason"};
     sk.numeric = {true, false, false};
-    for (const auto& s : j["skipped"]) sk.rows.push_back({text_of(s, "line"), text_of(s, "id"), text_of(s, "reason")});
+    for (const auto& s : j["skipped"])
+      sk.rows.push_back({text_of(s, "line"), text_of(s, "id"), text_of(s, "reason")});
     doc.table(sk);
   }
   doc.heading(2, "Provenance", "validation-provenance");
-  doc.bullets({fmt::format("sphield-validate {} ({})", text_of(j, "sphield_version"), text_of(j, "git_revision")),
-               fmt::format("validation directory: {}", dir.string()), fmt::format("report written {}", utc_now())});
+  doc.bullets({fmt::format("sphield-validate {} ({})", text_of(j, "sphield_version"),
+                           text_of(j, "git_revision")),
+               fmt::format("validation directory: {}", dir.string()),
+               fmt::format("report written {}", utc_now())});
   return r;
 }
 

@@ -27,7 +27,8 @@ struct ValidationReport {
 
 /// Appends the validation's sections to doc and writes its figure into figures_dir (listed in
 /// figures). An unreadable validation.json is an input problem with no headline, not a throw.
-ValidationReport validation_report(const std::filesystem::path& dir, const std::filesystem::path& figures_dir,
-                                   Document& doc, std::vector<Figure>& figures);
+ValidationReport validation_report(const std::filesystem::path& dir,
+                                   const std::filesystem::path& figures_dir, Document& doc,
+                                   std::vector<Figure>& figures);
 
 }  // namespace sphield::reports

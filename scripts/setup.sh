@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs sphield's build dependencies from Debian 12 packages. Idempotent: installs only what
 # is missing. Run as root (or with sudo available).
-# --test: also the test-only tools (clang + libFuzzer for tests/fuzz, Chromium for the report's
-# headless-browser test).
+# --test: also the test-only tools (clang + libFuzzer for tests/fuzz, clang-format for the format
+# check, Chromium for the report's headless-browser test).
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build git pkg-config
@@ -12,7 +12,7 @@ packages=(
   xvfb xauth gnuplot-nox help2man man-db
 )
 if [ "${1:-}" = "--test" ]; then
-  packages+=(clang libclang-rt-14-dev libomp-dev chromium)
+  packages+=(clang clang-format libclang-rt-14-dev libomp-dev chromium)
 fi
 missing=()
 for p in "${packages[@]}"; do

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/case.hpp"
+#include "core/case.hpp"
 
 namespace sphield::solver {
 
@@ -15,16 +15,17 @@ inline constexpr double kernel_support = 2.0;  // W = 0 for r >= 2h
 
 class Kernel {
  public:
-  Kernel(geometry::KernelKind kind, int dim) : kind_(kind), dim_(dim), sigma_(normalisation(kind, dim)) {}
+  Kernel(core::KernelKind kind, int dim)
+      : kind_(kind), dim_(dim), sigma_(normalisation(kind, dim)) {}
 
-  [[nodiscard]] geometry::KernelKind kind() const { return kind_; }
+  [[nodiscard]] core::KernelKind kind() const { return kind_; }
   [[nodiscard]] int dimension() const { return dim_; }
   [[nodiscard]] double sigma() const { return sigma_; }
 
   /// Shape f(q) without normalisation.
   [[nodiscard]] double shape(double q) const {
     if (q >= 2.0) return 0.0;
-    if (kind_ == geometry::KernelKind::cubic_spline) return cubic_shape(q);
+    if (kind_ == core::KernelKind::cubic_spline) return cubic_shape(q);
     if (dim_ == 1) {
       const double t = 1.0 - 0.5 * q;
       return t * t * t * (1.5 * q + 1.0);
@@ -34,7 +35,7 @@ class Kernel {
   /// df/dq.
   [[nodiscard]] double shape_derivative(double q) const {
     if (q >= 2.0) return 0.0;
-    if (kind_ == geometry::KernelKind::cubic_spline) return cubic_shape_derivative(q);
+    if (kind_ == core::KernelKind::cubic_spline) return cubic_shape_derivative(q);
     if (dim_ == 1) {
       const double t = 1.0 - 0.5 * q;
       return -3.0 * q * t * t;  // d/dq[(1-q/2)^3 (1.5q+1)]
@@ -66,16 +67,16 @@ class Kernel {
     return sigma_ / std::pow(h, dim_ + 1) * shape_derivative(r / h);
   }
 
-  [[nodiscard]] static double normalisation(geometry::KernelKind kind, int dim) {
+  [[nodiscard]] static double normalisation(core::KernelKind kind, int dim) {
     using std::numbers::pi;
-    if (kind == geometry::KernelKind::cubic_spline) {
+    if (kind == core::KernelKind::cubic_spline) {
       return dim == 1 ? 2.0 / 3.0 : dim == 2 ? 10.0 / (7.0 * pi) : 1.0 / pi;
     }
     return dim == 1 ? 5.0 / 8.0 : dim == 2 ? 7.0 / (4.0 * pi) : 21.0 / (16.0 * pi);
   }
 
  private:
-  geometry::KernelKind kind_;
+  core::KernelKind kind_;
   int dim_;
   double sigma_;
 };

@@ -1,13 +1,13 @@
 #include "solver/neighbours.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-
-#include <omp.h>
 
 namespace sphield::solver {
 namespace {
@@ -68,7 +68,8 @@ Grid make_grid(const PointsView& p, double cell) {
 
 }  // namespace
 
-void build_neighbour_list(const PointsView& p, std::size_t n_query, double radius, NeighbourList& out) {
+void build_neighbour_list(const PointsView& p, std::size_t n_query, double radius,
+                          NeighbourList& out) {
   if (!(radius > 0)) throw std::invalid_argument("neighbour search radius must be > 0");
   const Grid g = make_grid(p, radius);
   const std::int64_t ncell = g.cells();
@@ -80,14 +81,16 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
   cell_start.assign(static_cast<std::size_t>(ncell) + 1, 0);
   const auto npts = static_cast<std::int64_t>(p.size);
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < npts; ++i) cell_of[static_cast<std::size_t>(i)] = g.index(g.coords(p, static_cast<std::size_t>(i)));
+  for (std::int64_t i = 0; i < npts; ++i)
+    cell_of[static_cast<std::size_t>(i)] = g.index(g.coords(p, static_cast<std::size_t>(i)));
   for (std::size_t i = 0; i < p.size; ++i) ++cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
   std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
   sorted.resize(p.size);
   {
     auto& fill = out.scratch_fill;
     fill.assign(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < p.size; ++i) sorted[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < p.size; ++i)
+      sorted[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::uint32_t>(i);
   }
   const double r2 = radius * radius;
   const int dim = p.dim;
@@ -99,7 +102,8 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
       auto& s = out.scratch_sorted_x[d];
       s.resize(p.size);
 #pragma omp parallel for schedule(static)
-      for (std::int64_t k = 0; k < npts; ++k) s[static_cast<std::size_t>(k)] = xs[d][sorted[static_cast<std::size_t>(k)]];
+      for (std::int64_t k = 0; k < npts; ++k)
+        s[static_cast<std::size_t>(k)] = xs[d][sorted[static_cast<std::size_t>(k)]];
     }
   }
   const double* sx = out.scratch_sorted_x[0].data();
@@ -120,10 +124,12 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
         const std::int64_t cy = c[1] + dy;
         if (cy < 0 || cy >= g.n[1]) continue;
         // The three cells cx - 1 .. cx + 1 of a row are consecutive in the cell order.
-        const std::int64_t cx0 = std::max<std::int64_t>(c[0] - 1, 0), cx1 = std::min<std::int64_t>(c[0] + 1, g.n[0] - 1);
+        const std::int64_t cx0 = std::max<std::int64_t>(c[0] - 1, 0),
+                           cx1 = std::min<std::int64_t>(c[0] + 1, g.n[0] - 1);
         const std::uint32_t k0 = cell_start[static_cast<std::size_t>(g.index({cx0, cy, cz}))];
         const std::uint32_t k1 = cell_start[static_cast<std::size_t>(g.index({cx1, cy, cz})) + 1];
-        if (buffer.size() < w + (k1 - k0)) buffer.resize(std::max<std::size_t>(2 * buffer.size(), w + (k1 - k0)));
+        if (buffer.size() < w + (k1 - k0))
+          buffer.resize(std::max<std::size_t>(2 * buffer.size(), w + (k1 - k0)));
         std::uint32_t* dst = buffer.data();
         if (dim == 3) {
           for (std::uint32_t k = k0; k < k1; ++k) {
@@ -169,10 +175,12 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
     {
       std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
       const std::size_t total = out.offsets.back();
-      if (out.indices.capacity() < total) out.indices.reserve(total + total / 4);  // lists grow in an impact
+      if (out.indices.capacity() < total)
+        out.indices.reserve(total + total / 4);  // lists grow in an impact
       out.indices.resize(total);
     }
-    std::copy(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(used), out.indices.begin() + out.offsets[lo]);
+    std::copy(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(used),
+              out.indices.begin() + out.offsets[lo]);
   }
 }
 
@@ -185,7 +193,8 @@ void build_neighbour_list_brute_force(const PointsView& p, std::size_t n_query, 
   for (std::size_t i = 0; i < n_query; ++i) {
     for (std::size_t j = 0; j < p.size; ++j) {
       if (j == i) continue;
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.dim == 3 ? p.z[j] - p.z[i] : 0.0;
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i],
+                   dz = p.dim == 3 ? p.z[j] - p.z[i] : 0.0;
       if (dx * dx + dy * dy + dz * dz < r2) out.indices.push_back(static_cast<std::uint32_t>(j));
     }
     out.offsets[i + 1] = static_cast<std::uint32_t>(out.indices.size());
@@ -209,7 +218,8 @@ std::vector<std::uint32_t> morton_order(const PointsView& p, double cell) {
     const auto i = static_cast<std::size_t>(ii);
     const auto c = g.coords(p, i);
     std::uint64_t key = 0;
-    for (int d = 0; d < p.dim; ++d) key |= spread_bits(static_cast<std::uint64_t>(c[d]), p.dim) << d;
+    for (int d = 0; d < p.dim; ++d)
+      key |= spread_bits(static_cast<std::uint64_t>(c[d]), p.dim) << d;
     keys[i] = {key, static_cast<std::uint32_t>(i)};
   }
   // (key, index) pairs are distinct, so the sorted order is unique: sort one block per thread,
@@ -226,23 +236,28 @@ std::vector<std::uint32_t> morton_order(const PointsView& p, double cell) {
     const auto blocks = static_cast<std::int64_t>(bounds.size() - 1);
 #pragma omp for schedule(static)
     for (std::int64_t b = 0; b < blocks; ++b)
-      std::sort(keys.begin() + static_cast<std::ptrdiff_t>(bounds[static_cast<std::size_t>(b)]),
-                keys.begin() + static_cast<std::ptrdiff_t>(bounds[static_cast<std::size_t>(b) + 1]));
+      std::sort(
+          keys.begin() + static_cast<std::ptrdiff_t>(bounds[static_cast<std::size_t>(b)]),
+          keys.begin() + static_cast<std::ptrdiff_t>(bounds[static_cast<std::size_t>(b) + 1]));
     for (std::size_t width = 1; width < bounds.size() - 1; width *= 2) {
-      const auto merges = static_cast<std::int64_t>((bounds.size() - 1 + 2 * width - 1) / (2 * width));
+      const auto merges =
+          static_cast<std::int64_t>((bounds.size() - 1 + 2 * width - 1) / (2 * width));
 #pragma omp for schedule(static)
       for (std::int64_t m = 0; m < merges; ++m) {
         const std::size_t lo = static_cast<std::size_t>(m) * 2 * width;
-        const std::size_t mid = std::min(lo + width, bounds.size() - 1), hi = std::min(lo + 2 * width, bounds.size() - 1);
+        const std::size_t mid = std::min(lo + width, bounds.size() - 1),
+                          hi = std::min(lo + 2 * width, bounds.size() - 1);
         if (mid < hi)
-          std::inplace_merge(keys.begin() + static_cast<std::ptrdiff_t>(bounds[lo]), keys.begin() + static_cast<std::ptrdiff_t>(bounds[mid]),
+          std::inplace_merge(keys.begin() + static_cast<std::ptrdiff_t>(bounds[lo]),
+                             keys.begin() + static_cast<std::ptrdiff_t>(bounds[mid]),
                              keys.begin() + static_cast<std::ptrdiff_t>(bounds[hi]));
       }
     }
   }
   std::vector<std::uint32_t> order(p.size);
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size); ++i) order[static_cast<std::size_t>(i)] = keys[static_cast<std::size_t>(i)].second;
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size); ++i)
+    order[static_cast<std::size_t>(i)] = keys[static_cast<std::size_t>(i)].second;
   return order;
 }
 

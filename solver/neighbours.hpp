@@ -16,7 +16,8 @@ struct NeighbourList {
   // Work arrays of build_neighbour_list(), kept so that rebuilds do not allocate.
   std::vector<std::int64_t> scratch_cell_of;
   std::vector<std::uint32_t> scratch_cell_start, scratch_sorted, scratch_fill;
-  std::vector<double> scratch_sorted_x[3];  // coordinates in cell order (the candidate loops stream them)
+  std::vector<double>
+      scratch_sorted_x[3];  // coordinates in cell order (the candidate loops stream them)
   std::vector<std::vector<std::uint32_t>> scratch_thread;  // one list buffer per thread
   [[nodiscard]] std::size_t count(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
 };
@@ -30,7 +31,8 @@ struct PointsView {
 };
 
 /// Neighbours j != i with |x_i - x_j| < radius, for query particles i < n_query among all points.
-void build_neighbour_list(const PointsView& points, std::size_t n_query, double radius, NeighbourList& out);
+void build_neighbour_list(const PointsView& points, std::size_t n_query, double radius,
+                          NeighbourList& out);
 
 /// Brute force O(N^2) reference, same ordering contract not guaranteed (sorted by index).
 void build_neighbour_list_brute_force(const PointsView& points, std::size_t n_query, double radius,

@@ -1,22 +1,21 @@
 #include "solver/run_output.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
-#include "geometry/atomic_file.hpp"
-#include "geometry/build_info.hpp"
-#include "geometry/input_error.hpp"
-#include "geometry/layout_fingerprint.hpp"
-#include "geometry/particle_file.hpp"
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
+#include "core/layout_fingerprint.hpp"
+#include "core/particle_file.hpp"
 #include "geometry/vtu_writer.hpp"
 #include "solver/simulation.hpp"
 
@@ -27,15 +26,15 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 void write_json_atomic(const fs::path& file, const nlohmann::json& j) {
-  geometry::write_file_atomically(file, j.dump(2) + "\n");
+  core::write_file_atomically(file, j.dump(2) + "\n");
 }
 
 // ---- run directory ----------------------------------------------------------------------------
 
 /// What sphield-solve and sphield-post write in a run directory (and their temporary files).
 bool is_run_output(const fs::path& entry) {
-  static const char* const names[] = {"summary.json", "snapshots", "vtk",  "particles.pvd",
-                                       "checkpoint.h5", "post.json", "post"};
+  static const char* const names[] = {"summary.json",  "snapshots", "vtk", "particles.pvd",
+                                      "checkpoint.h5", "post.json", "post"};
   const std::string name = entry.filename().string();
   for (const char* n : names) {
     if (name == n) return true;
@@ -48,7 +47,9 @@ std::vector<fs::path> entries_of(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::directory_iterator(dir, ec)) out.push_back(e.path());
-  if (ec) throw geometry::IoError(fmt::format("{}: cannot list the run directory: {}", dir.string(), ec.message()));
+  if (ec)
+    throw core::IoError(
+        fmt::format("{}: cannot list the run directory: {}", dir.string(), ec.message()));
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -64,7 +65,8 @@ std::string some_names(const std::vector<fs::path>& entries) {
 
 bool same_directory(const fs::path& a, const fs::path& b) {
   std::error_code ec;
-  const bool same = fs::equivalent(a.empty() ? fs::path(".") : a, b.empty() ? fs::path(".") : b, ec);
+  const bool same =
+      fs::equivalent(a.empty() ? fs::path(".") : a, b.empty() ? fs::path(".") : b, ec);
   return !ec && same;
 }
 
@@ -83,15 +85,16 @@ bool inside(const fs::path& file, const fs::path& dir) {
 bool prepare_run_directory(const fs::path& dir, const RunOptions& opt) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw geometry::InputError(geometry::input_error_text("", 0, "-o", dir.string(), "is not a directory"));
+    throw core::InputError(core::input_error_text("", 0, "-o", dir.string(), "is not a directory"));
   }
   const auto entries = entries_of(dir);
   const bool own_folder = opt.restart && same_directory(opt.restart->parent_path(), dir);
   if (!entries.empty() && !(own_folder && !opt.overwrite)) {
     if (!opt.overwrite) {
-      throw geometry::InputError(fmt::format(
+      throw core::InputError(fmt::format(
           "{}: the run directory is not empty (it holds {}); a run directory holds one run: pass "
-          "--overwrite to replace it, --restart {} to continue its run, or choose another directory",
+          "--overwrite to replace it, --restart {} to continue its run, or choose another "
+          "directory",
           dir.string(), some_names(entries), (dir / "checkpoint.h5").string()));
     }
     std::vector<fs::path> foreign;
@@ -99,22 +102,28 @@ bool prepare_run_directory(const fs::path& dir, const RunOptions& opt) {
       if (!is_run_output(e)) foreign.push_back(e);
     }
     if (!foreign.empty()) {
-      throw geometry::InputError(fmt::format(
+      throw core::InputError(fmt::format(
           "{}: --overwrite removes only what sphield-solve and sphield-post write, and this folder "
-          "also holds {}; choose another directory", dir.string(), some_names(foreign)));
+          "also holds {}; choose another directory",
+          dir.string(), some_names(foreign)));
     }
     if (opt.restart && inside(*opt.restart, dir)) {
-      throw geometry::InputError(fmt::format("{}: --overwrite would remove the run that --restart {} "
-                                             "continues; restart without --overwrite",
-                                             dir.string(), opt.restart->string()));
+      throw core::InputError(
+          fmt::format("{}: --overwrite would remove the run that --restart {} "
+                      "continues; restart without --overwrite",
+                      dir.string(), opt.restart->string()));
     }
     for (const auto& e : entries) {
       fs::remove_all(e, ec);
-      if (ec) throw geometry::IoError(fmt::format("{}: cannot remove {}: {}", dir.string(), e.string(), ec.message()));
+      if (ec)
+        throw core::IoError(
+            fmt::format("{}: cannot remove {}: {}", dir.string(), e.string(), ec.message()));
     }
   }
   fs::create_directories(dir, ec);
-  if (ec) throw geometry::IoError(fmt::format("{}: cannot create the run directory: {}", dir.string(), ec.message()));
+  if (ec)
+    throw core::IoError(
+        fmt::format("{}: cannot create the run directory: {}", dir.string(), ec.message()));
   return own_folder;
 }
 
@@ -128,7 +137,9 @@ void remove_snapshots_from(const fs::path& dir, long first) {
       if (std::stol(stem) < first) continue;
       std::error_code ec;
       fs::remove(e, ec);
-      if (ec) throw geometry::IoError(fmt::format("{}: cannot remove {}: {}", dir.string(), e.string(), ec.message()));
+      if (ec)
+        throw core::IoError(
+            fmt::format("{}: cannot remove {}: {}", dir.string(), e.string(), ec.message()));
     }
   }
 }
@@ -140,7 +151,8 @@ void put_u64(std::map<std::string, double>& info, const std::string& key, std::u
   info[key + "_lo"] = static_cast<double>(v & 0xffffffffULL);
 }
 
-std::optional<std::uint64_t> get_u64(const std::map<std::string, double>& info, const std::string& key) {
+std::optional<std::uint64_t> get_u64(const std::map<std::string, double>& info,
+                                     const std::string& key) {
   const auto hi = info.find(key + "_hi");
   const auto lo = info.find(key + "_lo");
   if (hi == info.end() || lo == info.end()) return std::nullopt;
@@ -161,29 +173,35 @@ std::uint64_t new_run_id() {
 }
 
 /// A restart must run the case its checkpoint was made from (for the layout keys).
-void check_checkpoint_matches_case(const geometry::Case& c, const Simulation& sim, const fs::path& checkpoint) {
+void check_checkpoint_matches_case(const core::Case& c, const Simulation& sim,
+                                   const fs::path& checkpoint) {
   const auto stored = get_u64(sim.run_info, "layout_fingerprint");
   if (!stored || !get_u64(sim.run_info, "run_id")) {
-    throw geometry::InputError(fmt::format("{}: the checkpoint carries no layout fingerprint (written by an "
-                                           "older sphield-solve); rerun the case from its layout",
-                                           checkpoint.string()));
+    throw core::InputError(
+        fmt::format("{}: the checkpoint carries no layout fingerprint (written by an "
+                    "older sphield-solve); rerun the case from its layout",
+                    checkpoint.string()));
   }
-  const auto ours = geometry::layout_fingerprint(c);
+  const auto ours = core::layout_fingerprint(c);
   if (hash_value(ours.hash) == *stored) return;
   std::string keys;
   try {
-    const auto run_case = geometry::read_case_text(sim.snapshot().case_toml, checkpoint, {}, c.materials_dir);
-    for (const auto& d : geometry::fingerprint_differences(ours, geometry::layout_fingerprint(run_case), "checkpoint")) {
+    const auto run_case =
+        core::read_case_text(sim.snapshot().case_toml, checkpoint, {}, c.materials_dir);
+    for (const auto& d :
+         core::fingerprint_differences(ours, core::layout_fingerprint(run_case), "checkpoint")) {
       keys += (keys.empty() ? "" : ", ") + d;
     }
   } catch (const std::exception&) {
     // the checkpoint's case text no longer reads: name the fingerprints only
   }
-  if (keys.empty()) keys = fmt::format("layout fingerprint {} (checkpoint: fnv1a64:{})", ours.hash, hex(*stored));
-  throw geometry::InputError(fmt::format("{}: the case differs from the one checkpoint {} was run with: {}; "
-                                         "restart with the run's own case (only case.end_time, solver "
-                                         "and output settings may change)",
-                                         c.source.string(), checkpoint.string(), keys));
+  if (keys.empty())
+    keys = fmt::format("layout fingerprint {} (checkpoint: fnv1a64:{})", ours.hash, hex(*stored));
+  throw core::InputError(
+      fmt::format("{}: the case differs from the one checkpoint {} was run with: {}; "
+                  "restart with the run's own case (only case.end_time, solver "
+                  "and output settings may change)",
+                  c.source.string(), checkpoint.string(), keys));
 }
 
 std::string human_time(double s) {
@@ -200,41 +218,47 @@ std::string human_wall(double s) {
 
 }  // namespace
 
-void check_layout_matches_case(const geometry::Case& c, const fs::path& layout_file,
+void check_layout_matches_case(const core::Case& c, const fs::path& layout_file,
                                const std::map<std::string, std::string>& layout_text) {
   const auto hash = layout_text.find("layout_fingerprint");
   if (hash == layout_text.end()) {
-    throw geometry::InputError(fmt::format("{}: the layout carries no layout_fingerprint (made by an older "
-                                           "sphield-layout); remake it with sphield-layout {}",
-                                           layout_file.string(), c.source.string()));
+    throw core::InputError(
+        fmt::format("{}: the layout carries no layout_fingerprint (made by an older "
+                    "sphield-layout); remake it with sphield-layout {}",
+                    layout_file.string(), c.source.string()));
   }
-  const auto ours = geometry::layout_fingerprint(c);
+  const auto ours = core::layout_fingerprint(c);
   if (ours.hash == hash->second) return;
   const auto keys = layout_text.find("layout_keys");
   std::string differences;
   if (keys != layout_text.end()) {
-    for (const auto& d : geometry::fingerprint_differences(ours, geometry::LayoutFingerprint::from_text(keys->second), "layout")) {
+    for (const auto& d : core::fingerprint_differences(
+             ours, core::LayoutFingerprint::from_text(keys->second), "layout")) {
       differences += (differences.empty() ? "" : ", ") + d;
     }
   }
-  if (differences.empty()) differences = fmt::format("layout fingerprint {} (layout: {})", ours.hash, hash->second);
-  throw geometry::InputError(fmt::format("{}: the case does not match layout {}: {}; remake the layout from "
-                                         "this case (same --set) or solve the case it was made from",
-                                         c.source.string(), layout_file.string(), differences));
+  if (differences.empty())
+    differences = fmt::format("layout fingerprint {} (layout: {})", ours.hash, hash->second);
+  throw core::InputError(
+      fmt::format("{}: the case does not match layout {}: {}; remake the layout from "
+                  "this case (same --set) or solve the case it was made from",
+                  c.source.string(), layout_file.string(), differences));
 }
 
-RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout, const RunOptions& opt) {
+RunResult run_case(const core::Case& c, const core::ParticleSet* layout, const RunOptions& opt) {
   if (opt.threads < 0 || opt.threads > max_threads) {
-    throw geometry::InputError(geometry::input_error_text("", 0, "--threads", std::to_string(opt.threads),
-                                                          fmt::format("must be in [1, {}]", max_threads)));
+    throw core::InputError(core::input_error_text("", 0, "--threads", std::to_string(opt.threads),
+                                                  fmt::format("must be in [1, {}]", max_threads)));
   }
   if (opt.max_steps && *opt.max_steps < 1) {
-    throw geometry::InputError(geometry::input_error_text("", 0, "--max-steps", "0", "must be >= 1"));
+    throw core::InputError(core::input_error_text("", 0, "--max-steps", "0", "must be >= 1"));
   }
-  if (!opt.restart && layout == nullptr) throw std::invalid_argument("run_case: no layout and no restart");
+  if (!opt.restart && layout == nullptr)
+    throw std::invalid_argument("run_case: no layout and no restart");
   const fs::path dir = opt.output_dir;
   // Everything that reads input comes first: a refused run leaves the directory untouched.
-  Simulation sim = opt.restart ? Simulation::from_checkpoint(c, *opt.restart) : Simulation(c, *layout);
+  Simulation sim =
+      opt.restart ? Simulation::from_checkpoint(c, *opt.restart) : Simulation(c, *layout);
   if (opt.restart) check_checkpoint_matches_case(c, sim, *opt.restart);
   const bool continues_in_place = prepare_run_directory(dir, opt);
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -242,11 +266,13 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
   std::error_code dir_error;
   fs::create_directories(dir / "snapshots", dir_error);
   if (opt.write_vtk && !dir_error) fs::create_directories(dir / "vtk", dir_error);
-  if (dir_error) throw geometry::IoError(fmt::format("{}: cannot create its folders: {}", dir.string(), dir_error.message()));
+  if (dir_error)
+    throw core::IoError(
+        fmt::format("{}: cannot create its folders: {}", dir.string(), dir_error.message()));
 
   if (!opt.restart) {
     put_u64(sim.run_info, "run_id", new_run_id());
-    put_u64(sim.run_info, "layout_fingerprint", hash_value(geometry::layout_fingerprint(c).hash));
+    put_u64(sim.run_info, "layout_fingerprint", hash_value(core::layout_fingerprint(c).hash));
     const auto e0 = sim.energy();
     const Vec3 p0 = sim.momentum();
     sim.run_info["initial_energy_j"] = e0.total();
@@ -262,19 +288,22 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
   if (opt.restart) {
     const auto it = sim.run_info.find("snapshot_every_s");
     if (it != sim.run_info.end() && it->second != every) {
-      throw geometry::InputError(fmt::format("{}: output.snapshot_every = {:g} s differs from the checkpoint's {:g} s; "
-                                             "restart with the same snapshot interval",
-                                             opt.restart->string(), every, it->second));
+      throw core::InputError(
+          fmt::format("{}: output.snapshot_every = {:g} s differs from the checkpoint's {:g} s; "
+                      "restart with the same snapshot interval",
+                      opt.restart->string(), every, it->second));
     }
     if (std::min(end, sim.run_info["next_snapshot"] * every) < sim.time() - 1e-12 * every) {
-      throw geometry::InputError(fmt::format("{}: snapshot {} at output.snapshot_every = {:g} s lies before the checkpoint's "
-                                             "t = {:g} s; restart with the run's own snapshot interval",
-                                             opt.restart->string(), sim.run_info["next_snapshot"], every, sim.time()));
+      throw core::InputError(fmt::format(
+          "{}: snapshot {} at output.snapshot_every = {:g} s lies before the checkpoint's "
+          "t = {:g} s; restart with the run's own snapshot interval",
+          opt.restart->string(), sim.run_info["next_snapshot"], every, sim.time()));
     }
     if (sim.time() >= end) {
-      throw geometry::InputError(fmt::format("{}: the checkpoint is at t = {:g} s, not before case.end_time = {:g} s; "
-                                             "raise case.end_time to continue the run",
-                                             opt.restart->string(), sim.time(), end));
+      throw core::InputError(
+          fmt::format("{}: the checkpoint is at t = {:g} s, not before case.end_time = {:g} s; "
+                      "raise case.end_time to continue the run",
+                      opt.restart->string(), sim.time(), end));
     }
   }
   if (continues_in_place) {
@@ -285,13 +314,15 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
     fs::remove(dir / "summary.json", ec);
   }
   const std::string run_id = hex(*get_u64(sim.run_info, "run_id"));
-  geometry::ParticleFileOptions snapshot_options;
+  core::ParticleFileOptions snapshot_options;
   snapshot_options.root_text["run_id"] = run_id;
   sim.run_info["snapshot_every_s"] = every;
   auto snapshot_time = [&](double k) { return std::min(end, k * every); };
 
   std::vector<std::pair<double, fs::path>> pvd;
-  for (double k = 0; k < sim.run_info["next_snapshot"]; ++k) pvd.emplace_back(snapshot_time(k), fs::path("vtk") / fmt::format("{:06d}.vtu", static_cast<int>(k)));
+  for (double k = 0; k < sim.run_info["next_snapshot"]; ++k)
+    pvd.emplace_back(snapshot_time(k),
+                     fs::path("vtk") / fmt::format("{:06d}.vtu", static_cast<int>(k)));
 
   RunResult result;
   const double wall_before = sim.run_info["wall_seconds"];
@@ -311,30 +342,34 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
     j["simulated_time_s"] = sim.time();
     j["wall_seconds"] = wall_before + wall;
     j["threads"] = threads;
-    j["particle_steps_per_second"] = wall > 0 ? steps_here * static_cast<double>(sim.size()) / wall : 0.0;
+    j["particle_steps_per_second"] =
+        wall > 0 ? steps_here * static_cast<double>(sim.size()) / wall : 0.0;
     j["mean_neighbours"] = sim.mean_neighbours();
-    j["dimension"] = geometry::to_string(c.dimension);
+    j["dimension"] = core::to_string(c.dimension);
     j["energy"] = {{"initial_j", e0},
                    {"final_j", eb.total()},
                    {"kinetic_j", eb.kinetic},
                    {"internal_j", eb.internal},
                    {"relative_error", e0 != 0 ? (eb.total() - e0) / std::abs(e0) : 0.0}};
-    j["momentum"] = {{"initial_kg_m_s", {sim.run_info["initial_momentum_x"], sim.run_info["initial_momentum_y"], sim.run_info["initial_momentum_z"]}},
+    j["momentum"] = {{"initial_kg_m_s",
+                      {sim.run_info["initial_momentum_x"], sim.run_info["initial_momentum_y"],
+                       sim.run_info["initial_momentum_z"]}},
                      {"final_kg_m_s", {p(0), p(1), p(2)}}};
     j["snapshots"] = static_cast<int>(sim.run_info["next_snapshot"]);
     j["status"] = status;
     j["case"] = c.name;
     j["run_id"] = run_id;
     j["layout_fingerprint"] = "fnv1a64:" + hex(*get_u64(sim.run_info, "layout_fingerprint"));
-    j["sphield_version"] = geometry::sphield_version();
-    j["git_revision"] = geometry::git_revision();
+    j["sphield_version"] = core::sphield_version();
+    j["git_revision"] = core::git_revision();
     write_json_atomic(dir / "summary.json", j);
   };
 
   auto write_outputs = [&] {
     const int k = static_cast<int>(sim.run_info["next_snapshot"]);
     const auto snap = sim.snapshot();
-    geometry::write_particle_file(dir / "snapshots" / fmt::format("{:06d}.h5", k), snap, snapshot_options);
+    core::write_particle_file(dir / "snapshots" / fmt::format("{:06d}.h5", k), snap,
+                              snapshot_options);
     if (opt.write_vtk) {
       geometry::write_vtu(dir / "vtk" / fmt::format("{:06d}.vtu", k), snap);
       pvd.emplace_back(sim.time(), fs::path("vtk") / fmt::format("{:06d}.vtu", k));
@@ -346,7 +381,8 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
     // passed since the last one (0: at every snapshot).
     const double every_cp = c.output.checkpoint_every_s;
     const auto last = sim.run_info.find("last_checkpoint_s");
-    const bool due = every_cp <= 0 || last == sim.run_info.end() || sim.time() >= last->second + every_cp * (1 - 1e-9) ||
+    const bool due = every_cp <= 0 || last == sim.run_info.end() ||
+                     sim.time() >= last->second + every_cp * (1 - 1e-9) ||
                      sim.time() >= end * (1 - 1e-12);
     if (due) {
       sim.run_info["last_checkpoint_s"] = sim.time();
@@ -371,8 +407,10 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
         result.simulated_time_s = sim.time();
         result.wall_seconds = wall_now();
         write_summary(result.status);
-        std::fprintf(stderr, "sphield-solve: run unstable: %s; last good snapshot and checkpoint kept in %s\n",
-                     problem->c_str(), dir.c_str());
+        std::fprintf(
+            stderr,
+            "sphield-solve: run unstable: %s; last good snapshot and checkpoint kept in %s\n",
+            problem->c_str(), dir.c_str());
         return result;
       }
     }
@@ -384,7 +422,8 @@ RunResult run_case(const geometry::Case& c, const geometry::ParticleSet* layout,
       const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
       std::fprintf(stderr, "step %llu  t = %s / %s  dt = %s  %.0f%%  ETA %s\n",
                    static_cast<unsigned long long>(sim.steps()), human_time(sim.time()).c_str(),
-                   human_time(end).c_str(), human_time(sim.dt_next()).c_str(), 100 * frac, human_wall(eta).c_str());
+                   human_time(end).c_str(), human_time(sim.dt_next()).c_str(), 100 * frac,
+                   human_wall(eta).c_str());
     }
   }
   result.completed = sim.time() >= end - tiny;

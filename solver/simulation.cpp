@@ -1,5 +1,10 @@
 #include "solver/simulation.hpp"
 
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -7,14 +12,8 @@
 #include <stdexcept>
 #include <string_view>
 
-#include <omp.h>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
-#include "geometry/particle_file.hpp"
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
 #include "solver/detail/checkpoint_io.hpp"
 #include "solver/detail/positive_part.hpp"
 
@@ -34,8 +33,10 @@ double model_shear_modulus(const Material& m) {
   return std::visit(
       [](const auto& model) {
         using T = std::decay_t<decltype(model)>;
-        if constexpr (std::is_same_v<T, CompositeDamageModel>) return model.params().stiffness(3, 3);
-        else return model.params().shear_modulus;
+        if constexpr (std::is_same_v<T, CompositeDamageModel>)
+          return model.params().stiffness(3, 3);
+        else
+          return model.params().shear_modulus;
       },
       m.model);
 }
@@ -66,18 +67,22 @@ Mat3 positive_part(const Mat3& s, int dim) {
     return out;
   }
   // Negative semi-definite (every principal minor of -s >= 0): nothing positive, no eigensolver.
-  const double m01 = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1), m02 = s(0, 0) * s(2, 2) - s(0, 2) * s(0, 2);
+  const double m01 = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1),
+               m02 = s(0, 0) * s(2, 2) - s(0, 2) * s(0, 2);
   const double m12 = s(1, 1) * s(2, 2) - s(1, 2) * s(1, 2);
-  if (s(0, 0) <= 0 && s(1, 1) <= 0 && s(2, 2) <= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 && s.determinant() <= 0) return out;
+  if (s(0, 0) <= 0 && s(1, 1) <= 0 && s(2, 2) <= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 &&
+      s.determinant() <= 0)
+    return out;
   Eigen::SelfAdjointEigenSolver<Mat3> es;
   es.computeDirect(s);
   for (int k = 0; k < 3; ++k) {
-    if (es.eigenvalues()(k) > 0) out += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+    if (es.eigenvalues()(k) > 0)
+      out += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
   }
   return out;
 }
 
-Simulation::Simulation(const geometry::Case& c, const geometry::ParticleSet& layout) : case_(c) {
+Simulation::Simulation(const core::Case& c, const core::ParticleSet& layout) : case_(c) {
   layout.check_consistent();
   layout_meta_.dimension = layout.dimension;
   layout_meta_.case_toml = c.resolved_toml.empty() ? layout.case_toml : c.resolved_toml;
@@ -85,11 +90,12 @@ Simulation::Simulation(const geometry::Case& c, const geometry::ParticleSet& lay
   layout_meta_.material_names = layout.material_names;
   layout_meta_.spacing_m = layout.spacing_m;
   if (layout.dimension != c.dimension) {
-    throw geometry::InputError(fmt::format("layout dimension '{}' does not match the case's case.dimension = '{}'",
-                                           geometry::to_string(layout.dimension), geometry::to_string(c.dimension)));
+    throw core::InputError(
+        fmt::format("layout dimension '{}' does not match the case's case.dimension = '{}'",
+                    core::to_string(layout.dimension), core::to_string(c.dimension)));
   }
   n_ = layout.size();
-  if (n_ == 0) throw geometry::InputError("layout holds no particles");
+  if (n_ == 0) throw core::InputError("layout holds no particles");
   for (int d = 0; d < 3; ++d) {
     x_[d].resize(n_);
     v_[d].resize(n_);
@@ -117,7 +123,8 @@ Simulation::Simulation(const geometry::Case& c, const geometry::ParticleSet& lay
     state_[i].temperature = c.solver.initial_temperature_k;
   }
   // Optional fields carried by a layout (e.g. a restart from a snapshot).
-  if (auto it = layout.scalars.find("specific_internal_energy"); it != layout.scalars.end()) e_ = it->second;
+  if (auto it = layout.scalars.find("specific_internal_energy"); it != layout.scalars.end())
+    e_ = it->second;
   if (auto it = layout.scalars.find("temperature"); it != layout.scalars.end())
     for (std::size_t i = 0; i < n_; ++i) state_[i].temperature = it->second[i];
   if (c.solver.hourglass_stiffness > 0) {  // the layout is the reference configuration
@@ -129,10 +136,10 @@ Simulation::Simulation(const geometry::Case& c, const geometry::ParticleSet& lay
 }
 
 void Simulation::initialise_derived() {
-  dim_ = geometry::spatial_dimension(case_.dimension);
-  axi_ = case_.dimension == geometry::Dimension::axisymmetric;
-  mirror_x_ = axi_ || case_.symmetry != geometry::Symmetry::none;
-  mirror_y_ = case_.symmetry == geometry::Symmetry::quarter;
+  dim_ = core::spatial_dimension(case_.dimension);
+  axi_ = case_.dimension == core::Dimension::axisymmetric;
+  mirror_x_ = axi_ || case_.symmetry != core::Symmetry::none;
+  mirror_y_ = case_.symmetry == core::Symmetry::quarter;
   kernel_.emplace(case_.solver.kernel, dim_);
   density_floor_factor_ = std::pow(0.5, dim_);  // (h0 / h_max)^d with h_max = 2 h0
   q0_shape_ = kernel_->shape(1.0 / case_.smoothing_length_factor);
@@ -154,15 +161,19 @@ void Simulation::initialise_derived() {
         }
       }
     }
-    if (mat.empty()) throw geometry::InputError(fmt::format("layout body '{}' is not in the case", layout_meta_.body_names[b]));
+    if (mat.empty())
+      throw core::InputError(
+          fmt::format("layout body '{}' is not in the case", layout_meta_.body_names[b]));
     body_material_.push_back(load_material(case_.materials_dir, mat, opt));
-    if (auto* comp = std::get_if<CompositeDamageModel>(&body_material_.back().model)) comp->set_dimension(dim_);
+    if (auto* comp = std::get_if<CompositeDamageModel>(&body_material_.back().model))
+      comp->set_dimension(dim_);
   }
   thermal_ = false;
   kappa_.assign(n_, 0.0);
   for (std::size_t i = 0; i < n_; ++i) {
     const auto b = static_cast<std::size_t>(body_[i]);
-    if (b >= body_material_.size()) throw geometry::InputError(fmt::format("particle {} has body id {} out of range", i, b));
+    if (b >= body_material_.size())
+      throw core::InputError(fmt::format("particle {} has body id {} out of range", i, b));
     kappa_[i] = case_.solver.heat_conduction > 0 ? model_conductivity(body_material_[b]) : 0.0;
     if (kappa_[i] > 0) thermal_ = true;
   }
@@ -182,7 +193,9 @@ void Simulation::initialise_derived() {
   L_.assign(n_, Mat3::Zero());
   body_shear_.assign(nbody, 0.0);
   if (case_.solver.hourglass_stiffness > 0) {
-    if (mirror_x_) throw geometry::InputError("solver.hourglass_stiffness works in planar and 3-D cases without symmetry planes only");
+    if (mirror_x_)
+      throw core::InputError(
+          "solver.hourglass_stiffness works in planar and 3-D cases without symmetry planes only");
     for (std::size_t b = 0; b < nbody; ++b) body_shear_[b] = model_shear_modulus(body_material_[b]);
   }
   cond_.assign(n_, 0.0);
@@ -201,16 +214,30 @@ void Simulation::permute(const std::vector<std::uint32_t>& order) {
     scratch.resize(n_);
     const auto n = static_cast<std::int64_t>(n_);
 #pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < n; ++k) scratch[static_cast<std::size_t>(k)] = vec[order[static_cast<std::size_t>(k)]];
+    for (std::int64_t k = 0; k < n; ++k)
+      scratch[static_cast<std::size_t>(k)] = vec[order[static_cast<std::size_t>(k)]];
     vec.swap(scratch);
   };
   for (int d = 0; d < 3; ++d) {
-    x_[d].resize(n_); v_[d].resize(n_); a_[d].resize(n_);
-    apply(x_[d], scratch_double_); apply(v_[d], scratch_double_); apply(a_[d], scratch_double_);
+    x_[d].resize(n_);
+    v_[d].resize(n_);
+    a_[d].resize(n_);
+    apply(x_[d], scratch_double_);
+    apply(v_[d], scratch_double_);
+    apply(a_[d], scratch_double_);
   }
-  for (auto* f : {&m_, &h_, &h0_, &rho_, &rho_init_, &e_, &de_, &kappa_, &vol_, &temp_}) { f->resize(n_); apply(*f, scratch_double_); }
-  body_.resize(n_); material_.resize(n_); id_.resize(n_); failed_.resize(n_);
-  apply(body_, scratch_int_); apply(material_, scratch_int_); apply(id_, scratch_int_); apply(failed_, scratch_byte_);
+  for (auto* f : {&m_, &h_, &h0_, &rho_, &rho_init_, &e_, &de_, &kappa_, &vol_, &temp_}) {
+    f->resize(n_);
+    apply(*f, scratch_double_);
+  }
+  body_.resize(n_);
+  material_.resize(n_);
+  id_.resize(n_);
+  failed_.resize(n_);
+  apply(body_, scratch_int_);
+  apply(material_, scratch_int_);
+  apply(id_, scratch_int_);
+  apply(failed_, scratch_byte_);
   if (!fixed_.empty()) apply(fixed_, scratch_byte_);
   apply(state_, scratch_state_);
   if (!F_.empty()) {
@@ -226,22 +253,41 @@ void Simulation::make_ghosts() {
   for (std::size_t i = 0; i < n_; ++i) {
     const bool nx = mirror_x_ && x_[0][i] < r;
     const bool ny = mirror_y_ && x_[1][i] < r;
-    if (nx) { ghost_source_.push_back(static_cast<std::uint32_t>(i)); ghost_mirror_.push_back(1); }
-    if (ny) { ghost_source_.push_back(static_cast<std::uint32_t>(i)); ghost_mirror_.push_back(2); }
-    if (nx && ny) { ghost_source_.push_back(static_cast<std::uint32_t>(i)); ghost_mirror_.push_back(3); }
+    if (nx) {
+      ghost_source_.push_back(static_cast<std::uint32_t>(i));
+      ghost_mirror_.push_back(1);
+    }
+    if (ny) {
+      ghost_source_.push_back(static_cast<std::uint32_t>(i));
+      ghost_mirror_.push_back(2);
+    }
+    if (nx && ny) {
+      ghost_source_.push_back(static_cast<std::uint32_t>(i));
+      ghost_mirror_.push_back(3);
+    }
     if (periodic_x_) {
-      if (x_[0][i] < periodic_lo_ + r) { ghost_source_.push_back(static_cast<std::uint32_t>(i)); ghost_mirror_.push_back(4); }
-      if (x_[0][i] >= periodic_hi_ - r) { ghost_source_.push_back(static_cast<std::uint32_t>(i)); ghost_mirror_.push_back(8); }
+      if (x_[0][i] < periodic_lo_ + r) {
+        ghost_source_.push_back(static_cast<std::uint32_t>(i));
+        ghost_mirror_.push_back(4);
+      }
+      if (x_[0][i] >= periodic_hi_ - r) {
+        ghost_source_.push_back(static_cast<std::uint32_t>(i));
+        ghost_mirror_.push_back(8);
+      }
     }
   }
   n_total_ = n_ + ghost_source_.size();
-  for (int d = 0; d < 3; ++d) { x_[d].resize(n_total_); v_[d].resize(n_total_); }
+  for (int d = 0; d < 3; ++d) {
+    x_[d].resize(n_total_);
+    v_[d].resize(n_total_);
+  }
   for (auto* f : {&m_, &h_, &rho_, &cs_, &vol_, &temp_, &kappa_, &p_}) f->resize(n_total_);
   for (auto& c : P_) c.resize(n_total_);
   for (auto& c : R_) c.resize(n_total_);
   body_.resize(n_total_);
   failed_.resize(n_total_);
-  if (case_.solver.force_correction && case_.solver.gradient_correction) corr_.resize(n_total_, Mat3::Identity());
+  if (case_.solver.force_correction && case_.solver.gradient_correction)
+    corr_.resize(n_total_, Mat3::Identity());
   for (std::size_t g = n_; g < n_total_; ++g) {
     const auto s = ghost_source_[g - n_];
     m_[g] = m_[s];
@@ -258,10 +304,19 @@ void Simulation::refresh_ghost_kinematics() {
     const auto s = ghost_source_[g - n_];
     const auto mask = ghost_mirror_[g - n_];
     const double sx = (mask & 1) ? -1.0 : 1.0, sy = (mask & 2) ? -1.0 : 1.0;
-    const double shift = (mask & 4) ? periodic_hi_ - periodic_lo_ : (mask & 8) ? periodic_lo_ - periodic_hi_ : 0.0;
-    x_[0][g] = sx * x_[0][s] + shift; x_[1][g] = sy * x_[1][s]; x_[2][g] = x_[2][s];
-    v_[0][g] = sx * v_[0][s]; v_[1][g] = sy * v_[1][s]; v_[2][g] = v_[2][s];
-    h_[g] = h_[s]; rho_[g] = rho_[s]; vol_[g] = vol_[s]; temp_[g] = temp_[s];
+    const double shift = (mask & 4)   ? periodic_hi_ - periodic_lo_
+                         : (mask & 8) ? periodic_lo_ - periodic_hi_
+                                      : 0.0;
+    x_[0][g] = sx * x_[0][s] + shift;
+    x_[1][g] = sy * x_[1][s];
+    x_[2][g] = x_[2][s];
+    v_[0][g] = sx * v_[0][s];
+    v_[1][g] = sy * v_[1][s];
+    v_[2][g] = v_[2][s];
+    h_[g] = h_[s];
+    rho_[g] = rho_[s];
+    vol_[g] = vol_[s];
+    temp_[g] = temp_[s];
     failed_[g] = failed_[s];
   }
 }
@@ -275,8 +330,13 @@ void Simulation::refresh_ghost_stress() {
     const auto mask = ghost_mirror_[g - n_];
     const double sx = (mask & 1) ? -1.0 : 1.0, sy = (mask & 2) ? -1.0 : 1.0;
     const double sign[6] = {1, 1, 1, sx * sy, sx, sy};
-    for (int c = 0; c < 6; ++c) { P_[c][g] = sign[c] * P_[c][s]; R_[c][g] = sign[c] * R_[c][s]; }
-    cs_[g] = cs_[s]; p_[g] = p_[s]; failed_[g] = failed_[s];
+    for (int c = 0; c < 6; ++c) {
+      P_[c][g] = sign[c] * P_[c][s];
+      R_[c][g] = sign[c] * R_[c][s];
+    }
+    cs_[g] = cs_[s];
+    p_[g] = p_[s];
+    failed_[g] = failed_[s];
     if (!corr_.empty()) {
       // Mirror S = diag(sx, sy, 1): C_ghost = S C S (a periodic shift leaves C unchanged).
       const double sg[3] = {sx, sy, 1.0};
@@ -314,8 +374,10 @@ void Simulation::rebuild_neighbours() {
       std::uint32_t w = nbr_.offsets[i];
       for (std::uint32_t k = nbr_.offsets[i]; k < nbr_.offsets[i + 1]; ++k) {
         const std::uint32_t j = nbr_.indices[k];
-        if (j < i) nbr_.indices[w++] = j;
-        else upper.push_back(j);
+        if (j < i)
+          nbr_.indices[w++] = j;
+        else
+          upper.push_back(j);
       }
       nbr_upper_[i] = w;
       std::copy(upper.begin(), upper.end(), nbr_.indices.begin() + w);
@@ -325,8 +387,12 @@ void Simulation::rebuild_neighbours() {
   for (int d = 0; d < 3; ++d) x_build_[d].resize(n_);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) x_build_[d][static_cast<std::size_t>(i)] = x_[d][static_cast<std::size_t>(i)];
-  L_.resize(n_); cond_.resize(n_); grad_t2_.resize(n_); vsig_.resize(n_);
+    for (int d = 0; d < 3; ++d)
+      x_build_[d][static_cast<std::size_t>(i)] = x_[d][static_cast<std::size_t>(i)];
+  L_.resize(n_);
+  cond_.resize(n_);
+  grad_t2_.resize(n_);
+  vsig_.resize(n_);
   force_rebuild_ = false;
 }
 
@@ -360,9 +426,13 @@ double Simulation::mean_neighbours() const {
 #else
 // No second build: the dispatch calls the baseline passes.
 template <int D, bool Axi, bool Thermal, bool Correct>
-void Simulation::gradient_pass_fma() { gradient_pass<D, Axi, Thermal, Correct>(); }
+void Simulation::gradient_pass_fma() {
+  gradient_pass<D, Axi, Thermal, Correct>();
+}
 template <int D, bool Axi, bool Correct>
-void Simulation::force_pass_fma() { force_pass<D, Axi, Correct>(); }
+void Simulation::force_pass_fma() {
+  force_pass<D, Axi, Correct>();
+}
 #endif
 
 bool Simulation::fma_passes_available() {
@@ -383,30 +453,42 @@ template <int D, bool Axi>
 void Simulation::gradient_pass_for() {
   const bool correct = case_.solver.gradient_correction;
   if (thermal_) {
-    if (correct) fma_ ? gradient_pass_fma<D, Axi, true, true>() : gradient_pass<D, Axi, true, true>();
-    else fma_ ? gradient_pass_fma<D, Axi, true, false>() : gradient_pass<D, Axi, true, false>();
+    if (correct)
+      fma_ ? gradient_pass_fma<D, Axi, true, true>() : gradient_pass<D, Axi, true, true>();
+    else
+      fma_ ? gradient_pass_fma<D, Axi, true, false>() : gradient_pass<D, Axi, true, false>();
   } else {
-    if (correct) fma_ ? gradient_pass_fma<D, Axi, false, true>() : gradient_pass<D, Axi, false, true>();
-    else fma_ ? gradient_pass_fma<D, Axi, false, false>() : gradient_pass<D, Axi, false, false>();
+    if (correct)
+      fma_ ? gradient_pass_fma<D, Axi, false, true>() : gradient_pass<D, Axi, false, true>();
+    else
+      fma_ ? gradient_pass_fma<D, Axi, false, false>() : gradient_pass<D, Axi, false, false>();
   }
 }
 
 void Simulation::run_gradient_pass() {
-  if (dim_ == 3) gradient_pass_for<3, false>();
-  else if (axi_) gradient_pass_for<2, true>();
-  else gradient_pass_for<2, false>();
+  if (dim_ == 3)
+    gradient_pass_for<3, false>();
+  else if (axi_)
+    gradient_pass_for<2, true>();
+  else
+    gradient_pass_for<2, false>();
 }
 
 template <int D, bool Axi>
 void Simulation::force_pass_for() {
-  if (!corr_.empty()) fma_ ? force_pass_fma<D, Axi, true>() : force_pass<D, Axi, true>();
-  else fma_ ? force_pass_fma<D, Axi, false>() : force_pass<D, Axi, false>();
+  if (!corr_.empty())
+    fma_ ? force_pass_fma<D, Axi, true>() : force_pass<D, Axi, true>();
+  else
+    fma_ ? force_pass_fma<D, Axi, false>() : force_pass<D, Axi, false>();
 }
 
 void Simulation::run_force_pass() {
-  if (dim_ == 3) force_pass_for<3, false>();
-  else if (axi_) force_pass_for<2, true>();
-  else force_pass_for<2, false>();
+  if (dim_ == 3)
+    force_pass_for<3, false>();
+  else if (axi_)
+    force_pass_for<2, true>();
+  else
+    force_pass_for<2, false>();
 }
 
 // Hourglass control (solver.hourglass_stiffness): for each pair of one body that were
@@ -437,11 +519,13 @@ void Simulation::hourglass_pass() {
       const double r0 = X.norm();
       const double h0 = 0.5 * (h0_[i] + h0_[j]);
       if (r0 >= kernel_support * h0 || r0 <= 0) continue;  // not neighbours at the start
-      const double k_ij = xi * g * vol0_i * (m_[j] / rho_init_[j]) * kernel_->value(r0, h0) / (r0 * r0);
+      const double k_ij =
+          xi * g * vol0_i * (m_[j] / rho_init_[j]) * kernel_->value(r0, h0) / (r0 * r0);
       const Vec3 x(x_[0][i] - x_[0][j], x_[1][i] - x_[1][j], x_[2][i] - x_[2][j]);
       const Vec3 delta = x - 0.5 * ((F_[i] + F_[j]) * X);
       force -= k_ij * delta;
-      power += k_ij * delta.dot(Vec3(v_[0][i] - v_[0][j], v_[1][i] - v_[1][j], v_[2][i] - v_[2][j]));
+      power +=
+          k_ij * delta.dot(Vec3(v_[0][i] - v_[0][j], v_[1][i] - v_[1][j], v_[2][i] - v_[2][j]));
     }
     for (int d = 0; d < dim_; ++d) a_[d][i] += force[d] / m_[i];
     de_[i] += 0.5 * power / m_[i];
@@ -501,17 +585,26 @@ void Simulation::update_materials(double dt) {
     double scale = 1.0 / (rho_[i] * rho_[i]);
     if (axi_) scale /= two_pi * r_eff;
     const Mat3 P = sigma * scale;
-    P_[xx][i] = P(0, 0); P_[yy][i] = P(1, 1); P_[zz][i] = P(2, 2);
-    P_[xy][i] = P(0, 1); P_[xz][i] = P(0, 2); P_[yz][i] = P(1, 2);
+    P_[xx][i] = P(0, 0);
+    P_[yy][i] = P(1, 1);
+    P_[zz][i] = P(2, 2);
+    P_[xy][i] = P(0, 1);
+    P_[xz][i] = P(0, 2);
+    P_[yz][i] = P(1, 2);
     if (art_stress) {
       const Mat3 R = -art_eps * positive_part(P, dim_);
-      R_[xx][i] = R(0, 0); R_[yy][i] = R(1, 1); R_[zz][i] = R(2, 2);
-      R_[xy][i] = R(0, 1); R_[xz][i] = R(0, 2); R_[yz][i] = R(1, 2);
+      R_[xx][i] = R(0, 0);
+      R_[yy][i] = R(1, 1);
+      R_[zz][i] = R(2, 2);
+      R_[xy][i] = R(0, 1);
+      R_[xz][i] = R(0, 2);
+      R_[yz][i] = R(1, 2);
     }
   }
 }
 
-double Simulation::max_relative_displacement(double max_disp2, const double lo[3], const double hi[3]) const {
+double Simulation::max_relative_displacement(double max_disp2, const double lo[3],
+                                             const double hi[3]) const {
   // Two particles i, j have approached each other by at most |d_i - d_j| since the list was
   // built. Two bounds on it: 2 max |d|, and the diagonal of the displacements' bounding box
   // (each component of d_i - d_j lies within the box's extent). The box is the tight one when
@@ -571,7 +664,10 @@ double Simulation::step(double limit) {
   double max_disp2 = 0;
   double disp_lo[3] = {0, 0, 0}, disp_hi[3] = {0, 0, 0};
   double hmax = 0;  // for the list's remaining margin (h is not changed by the drift)
-#pragma omp parallel for reduction(max : max_disp2, disp_hi[:3], hmax) reduction(min : disp_lo[:3]) schedule(static)
+#pragma omp parallel for reduction(max                                                      \
+                                   : max_disp2, disp_hi[:3], hmax) reduction(min            \
+                                                                             : disp_lo[:3]) \
+    schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     hmax = std::max(hmax, h_[i]);
@@ -594,14 +690,23 @@ double Simulation::step(double limit) {
     for (std::int64_t ii = 0; ii < n; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const double rmin = 1e-3 * h0_[i];
-      if (x_[0][i] < rmin) { x_[0][i] = std::max(-x_[0][i], rmin); v_[0][i] = std::abs(v_[0][i]); }
+      if (x_[0][i] < rmin) {
+        x_[0][i] = std::max(-x_[0][i], rmin);
+        v_[0][i] = std::abs(v_[0][i]);
+      }
     }
   }
   if (periodic_x_) {
     const double len = periodic_hi_ - periodic_lo_;
     for (std::size_t i = 0; i < n_; ++i) {
-      if (x_[0][i] < periodic_lo_) { x_[0][i] += len; force_rebuild_ = true; }
-      if (x_[0][i] >= periodic_hi_) { x_[0][i] -= len; force_rebuild_ = true; }
+      if (x_[0][i] < periodic_lo_) {
+        x_[0][i] += len;
+        force_rebuild_ = true;
+      }
+      if (x_[0][i] >= periodic_hi_) {
+        x_[0][i] -= len;
+        force_rebuild_ = true;
+      }
     }
   }
   apply_mirror_velocities();  // a clamp's image velocities, for this step's rates
@@ -615,7 +720,8 @@ double Simulation::step(double limit) {
   for (int d = 0; d < dim_; ++d) a_old[d].resize(n_);
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii)
-    for (int d = 0; d < dim_; ++d) a_old[d][static_cast<std::size_t>(ii)] = a_[d][static_cast<std::size_t>(ii)];
+    for (int d = 0; d < dim_; ++d)
+      a_old[d][static_cast<std::size_t>(ii)] = a_[d][static_cast<std::size_t>(ii)];
   run_gradient_pass();
   update_materials(dt);
   refresh_ghost_kinematics();
@@ -637,14 +743,16 @@ double Simulation::step(double limit) {
 }
 
 void Simulation::set_periodic_x(double lo, double hi) {
-  if (case_.dimension != geometry::Dimension::planar) throw std::invalid_argument("periodic x needs a planar run");
+  if (case_.dimension != core::Dimension::planar)
+    throw std::invalid_argument("periodic x needs a planar run");
   periodic_x_ = true;
   periodic_lo_ = lo;
   periodic_hi_ = hi;
   compute_initial_rates();
 }
 
-void Simulation::fix_particles(const std::vector<std::int32_t>& layout_ids, const std::vector<std::int32_t>& mirror_of) {
+void Simulation::fix_particles(const std::vector<std::int32_t>& layout_ids,
+                               const std::vector<std::int32_t>& mirror_of) {
   if (!mirror_of.empty() && mirror_of.size() != layout_ids.size())
     throw std::invalid_argument("fix_particles: mirror_of must name one source per fixed particle");
   fixed_.assign(n_, 0);
@@ -655,7 +763,8 @@ void Simulation::fix_particles(const std::vector<std::int32_t>& layout_ids, cons
   if (!mirror_of.empty()) {
     fixed_mirror_by_id_.assign(n_, -1);
     for (std::size_t k = 0; k < layout_ids.size(); ++k) {
-      if (mirror_of[k] >= static_cast<std::int32_t>(n_)) throw std::invalid_argument("fix_particles: mirror source out of range");
+      if (mirror_of[k] >= static_cast<std::int32_t>(n_))
+        throw std::invalid_argument("fix_particles: mirror source out of range");
       fixed_mirror_by_id_.at(static_cast<std::size_t>(layout_ids[k])) = mirror_of[k];
     }
     apply_fixed();
@@ -667,7 +776,8 @@ void Simulation::fix_particles(const std::vector<std::int32_t>& layout_ids, cons
 void Simulation::apply_mirror_velocities() {
   if (fixed_mirror_by_id_.empty()) return;
   std::vector<std::uint32_t> index_of_id(n_);
-  for (std::size_t i = 0; i < n_; ++i) index_of_id[static_cast<std::size_t>(id_[i])] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n_; ++i)
+    index_of_id[static_cast<std::size_t>(id_[i])] = static_cast<std::uint32_t>(i);
   for (std::size_t i = 0; i < n_; ++i) {
     if (!fixed_[i]) continue;
     const std::int32_t src = fixed_mirror_by_id_[static_cast<std::size_t>(id_[i])];
@@ -681,7 +791,10 @@ void Simulation::apply_fixed() {
   if (fixed_.empty()) return;
   for (std::size_t i = 0; i < n_; ++i) {
     if (!fixed_[i]) continue;
-    for (int d = 0; d < 3; ++d) { v_[d][i] = 0; a_[d][i] = 0; }
+    for (int d = 0; d < 3; ++d) {
+      v_[d][i] = 0;
+      a_[d][i] = 0;
+    }
   }
 }
 
@@ -709,15 +822,21 @@ Vec3 Simulation::momentum() const {
 std::optional<std::string> Simulation::health() const {
   for (std::size_t i = 0; i < n_; ++i) {
     bool bad = !std::isfinite(e_[i]) || !std::isfinite(rho_[i]);
-    for (int d = 0; d < dim_; ++d) bad = bad || !std::isfinite(x_[d][i]) || !std::isfinite(v_[d][i]);
+    for (int d = 0; d < dim_; ++d)
+      bad = bad || !std::isfinite(x_[d][i]) || !std::isfinite(v_[d][i]);
     const auto& body = layout_meta_.body_names[static_cast<std::size_t>(body_[i])];
     if (bad) {
-      return fmt::format("non-finite state at particle {} (body {}) at t = {:.4g} s, step {}: position ({:.4g}, {:.4g}) m, "
-                         "velocity ({:.4g}, {:.4g}) m/s, density {:.4g} kg/m^3, e {:.4g} J/kg, pressure {:.4g} Pa, h {:.3g} m{}",
-                         id_[i], body, time_, step_, x_[0][i], x_[1][i], v_[0][i], v_[1][i], rho_[i], e_[i], p_[i], h_[i],
-                         state_[i].failed ? ", failed" : "");
+      return fmt::format(
+          "non-finite state at particle {} (body {}) at t = {:.4g} s, step {}: position ({:.4g}, "
+          "{:.4g}) m, "
+          "velocity ({:.4g}, {:.4g}) m/s, density {:.4g} kg/m^3, e {:.4g} J/kg, pressure {:.4g} "
+          "Pa, h {:.3g} m{}",
+          id_[i], body, time_, step_, x_[0][i], x_[1][i], v_[0][i], v_[1][i], rho_[i], e_[i], p_[i],
+          h_[i], state_[i].failed ? ", failed" : "");
     }
-    if (!(rho_[i] > 0)) return fmt::format("non-positive density {:.4g} at particle {} (body {}) at t = {:.4g} s", rho_[i], id_[i], body, time_);
+    if (!(rho_[i] > 0))
+      return fmt::format("non-positive density {:.4g} at particle {} (body {}) at t = {:.4g} s",
+                         rho_[i], id_[i], body, time_);
   }
   if (!(dt_ >= case_.solver.min_dt_s)) {
     // Name the particle that limits the step: what collapsed there (h, signal speed, a).
@@ -725,30 +844,47 @@ std::optional<std::string> Simulation::health() const {
     double worst_dt = 1e300;
     for (std::size_t i = 0; i < n_; ++i) {
       const double dti = particle_dt(i);
-      if (dti < worst_dt) { worst_dt = dti; worst = i; }
+      if (dti < worst_dt) {
+        worst_dt = dti;
+        worst = i;
+      }
     }
     const auto& body = layout_meta_.body_names[static_cast<std::size_t>(body_[worst])];
     double amag2 = 0;
     for (int d = 0; d < dim_; ++d) amag2 += a_[d][worst] * a_[d][worst];
-    return fmt::format("time step collapsed to {:.3g} s (< solver.min_dt {:.3g} s) at t = {:.4g} s, step {}; limited by "
-                       "particle {} (body {}) at ({:.4g}, {:.4g}) m: h {:.3g} m, signal speed {:.3g} m/s, |a| {:.3g} m/s^2, "
-                       "density {:.4g} kg/m^3, pressure {:.3g} Pa, sound speed {:.3g} m/s, e {:.3g} J/kg{}",
-                       dt_, case_.solver.min_dt_s, time_, step_, id_[worst], body, x_[0][worst], x_[1][worst], h_[worst],
-                       vsig_[worst], std::sqrt(amag2), rho_[worst], p_[worst], cs_[worst], e_[worst],
-                       state_[worst].failed ? ", failed" : "");
+    return fmt::format(
+        "time step collapsed to {:.3g} s (< solver.min_dt {:.3g} s) at t = {:.4g} s, step {}; "
+        "limited by "
+        "particle {} (body {}) at ({:.4g}, {:.4g}) m: h {:.3g} m, signal speed {:.3g} m/s, |a| "
+        "{:.3g} m/s^2, "
+        "density {:.4g} kg/m^3, pressure {:.3g} Pa, sound speed {:.3g} m/s, e {:.3g} J/kg{}",
+        dt_, case_.solver.min_dt_s, time_, step_, id_[worst], body, x_[0][worst], x_[1][worst],
+        h_[worst], vsig_[worst], std::sqrt(amag2), rho_[worst], p_[worst], cs_[worst], e_[worst],
+        state_[worst].failed ? ", failed" : "");
   }
   return std::nullopt;
 }
 
-geometry::ParticleSet Simulation::snapshot() const {
-  geometry::ParticleSet s = layout_meta_;
+core::ParticleSet Simulation::snapshot() const {
+  core::ParticleSet s = layout_meta_;
   s.time_s = time_;
   s.resize(n_);
   std::vector<std::size_t> where(n_);
   for (std::size_t i = 0; i < n_; ++i) where[static_cast<std::size_t>(id_[i])] = i;
-  const char* names[] = {"specific_internal_energy", "temperature", "volume_damage", "shear_damage",
-                         "specific_dissipation", "failed", "plastic_strain", "sound_speed",
-                         "damage_x", "damage_y", "damage_xy", "damage_z", "damage_xz", "damage_yz"};
+  const char* names[] = {"specific_internal_energy",
+                         "temperature",
+                         "volume_damage",
+                         "shear_damage",
+                         "specific_dissipation",
+                         "failed",
+                         "plastic_strain",
+                         "sound_speed",
+                         "damage_x",
+                         "damage_y",
+                         "damage_xy",
+                         "damage_z",
+                         "damage_xz",
+                         "damage_yz"};
   for (const char* nm : names) s.scalars[nm].resize(n_);
   auto& dev = s.tensors["deviatoric_stress"];
   dev.resize(n_);
@@ -783,7 +919,10 @@ geometry::ParticleSet Simulation::snapshot() const {
     const Mat3& S = mp.deviatoric_stress;
     dev[k] = {S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2)};
   }
-  if (dim_ == 2) { s.scalars.erase("damage_xz"); s.scalars.erase("damage_yz"); }  // damage_z: hoop/out-of-plane
+  if (dim_ == 2) {
+    s.scalars.erase("damage_xz");
+    s.scalars.erase("damage_yz");
+  }  // damage_z: hoop/out-of-plane
   return s;
 }
 
@@ -797,19 +936,29 @@ void Simulation::write_checkpoint(const std::filesystem::path& file) const {
   cp.step = step_;
   cp.dt = dt_;
   cp.n = n_;
-  auto put = [&](const std::string& name, const std::vector<double>& v) { cp.doubles["p_" + name] = std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n_)); };
+  auto put = [&](const std::string& name, const std::vector<double>& v) {
+    cp.doubles["p_" + name] =
+        std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n_));
+  };
   for (int d = 0; d < 3; ++d) {
     put(fmt::format("x{}", d), x_[d]);
     put(fmt::format("v{}", d), v_[d]);
     put(fmt::format("a{}", d), a_[d]);
   }
-  put("m", m_); put("h", h_); put("h0", h0_); put("rho", rho_); put("e", e_); put("de", de_);
+  put("m", m_);
+  put("h", h_);
+  put("h0", h0_);
+  put("rho", rho_);
+  put("e", e_);
+  put("de", de_);
   put("rho_init", rho_init_);
-  cp.ints["body"] = std::vector<std::int32_t>(body_.begin(), body_.begin() + static_cast<std::ptrdiff_t>(n_));
+  cp.ints["body"] =
+      std::vector<std::int32_t>(body_.begin(), body_.begin() + static_cast<std::ptrdiff_t>(n_));
   cp.ints["material"] = material_;
   cp.ints["id"] = id_;
   std::vector<double> st(n_ * detail::material_point_doubles);
-  for (std::size_t i = 0; i < n_; ++i) detail::pack(state_[i], &st[i * detail::material_point_doubles]);
+  for (std::size_t i = 0; i < n_; ++i)
+    detail::pack(state_[i], &st[i * detail::material_point_doubles]);
   cp.doubles["material_state"] = std::move(st);
   if (!F_.empty()) {
     for (int d = 0; d < 3; ++d) put(fmt::format("X0_{}", d), X0_[d]);
@@ -822,7 +971,7 @@ void Simulation::write_checkpoint(const std::filesystem::path& file) const {
   detail::write_checkpoint_file(file, cp);
 }
 
-Simulation Simulation::from_checkpoint(const geometry::Case& c, const std::filesystem::path& file) {
+Simulation Simulation::from_checkpoint(const core::Case& c, const std::filesystem::path& file) {
   const detail::CheckpointData cp = detail::read_checkpoint_file(file);
   Simulation s;
   s.case_ = c;
@@ -833,7 +982,8 @@ Simulation Simulation::from_checkpoint(const geometry::Case& c, const std::files
   s.dt_ = cp.dt;
   auto get = [&](const std::string& name) {
     const auto it = cp.doubles.find("p_" + name);
-    if (it == cp.doubles.end() || it->second.size() != cp.n) throw geometry::InputError(file.string() + ": checkpoint lacks field " + name);
+    if (it == cp.doubles.end() || it->second.size() != cp.n)
+      throw core::InputError(file.string() + ": checkpoint lacks field " + name);
     return it->second;
   };
   for (int d = 0; d < 3; ++d) {
@@ -841,8 +991,14 @@ Simulation Simulation::from_checkpoint(const geometry::Case& c, const std::files
     s.v_[d] = get(fmt::format("v{}", d));
     s.a_[d] = get(fmt::format("a{}", d));
   }
-  s.m_ = get("m"); s.h_ = get("h"); s.h0_ = get("h0"); s.rho_ = get("rho"); s.e_ = get("e"); s.de_ = get("de");
-  s.rho_init_ = cp.doubles.count("p_rho_init") ? get("rho_init") : s.rho_;  // older checkpoints: no floor history
+  s.m_ = get("m");
+  s.h_ = get("h");
+  s.h0_ = get("h0");
+  s.rho_ = get("rho");
+  s.e_ = get("e");
+  s.de_ = get("de");
+  s.rho_init_ = cp.doubles.count("p_rho_init") ? get("rho_init")
+                                               : s.rho_;  // older checkpoints: no floor history
   s.body_ = cp.ints.at("body");
   s.material_ = cp.ints.at("material");
   s.id_ = cp.ints.at("id");
@@ -851,15 +1007,19 @@ Simulation Simulation::from_checkpoint(const geometry::Case& c, const std::files
   }
   s.state_.resize(s.n_);
   const auto& st = cp.doubles.at("material_state");
-  for (std::size_t i = 0; i < s.n_; ++i) detail::unpack(&st[i * detail::material_point_doubles], s.state_[i]);
+  for (std::size_t i = 0; i < s.n_; ++i)
+    detail::unpack(&st[i * detail::material_point_doubles], s.state_[i]);
   if (c.solver.hourglass_stiffness > 0) {
     for (int d = 0; d < 3; ++d) s.X0_[d] = get(fmt::format("X0_{}", d));
     const auto it = cp.doubles.find("deformation_gradient");
     if (it == cp.doubles.end() || it->second.size() != 9 * cp.n)
-      throw geometry::InputError(file.string() + ": checkpoint lacks field deformation_gradient (needed by solver.hourglass_stiffness)");
+      throw core::InputError(
+          file.string() +
+          ": checkpoint lacks field deformation_gradient (needed by solver.hourglass_stiffness)");
     s.F_.resize(s.n_);
     for (std::size_t i = 0; i < s.n_; ++i)
-      for (int k = 0; k < 9; ++k) s.F_[i](k / 3, k % 3) = it->second[i * 9 + static_cast<std::size_t>(k)];
+      for (int k = 0; k < 9; ++k)
+        s.F_[i](k / 3, k % 3) = it->second[i * 9 + static_cast<std::size_t>(k)];
   }
   const double dt = s.dt_;
   s.initialise_derived();

@@ -5,8 +5,9 @@
 // Discrete equations (i home particle, j neighbour, grad = grad_i W_ij, h_ij = (h_i + h_j)/2):
 //   velocity gradient (eq 21)  L_i   = sum_j V_j (v_j - v_i) (x) grad
 //   continuity                 drho/dt = -rho_i tr(L_i)
-//   momentum (eq 22)           dv_i/dt = sum_j m_j (P_i + P_j - Pi_ij I + f_ij^n (R_i + R_j)) . grad
-//   energy                     de_i/dt = -sum_j m_j (P_i - Pi_ij I / 2 + f_ij^n (R_i + R_j) / 2) : (v_ij (x) grad)
+//   momentum (eq 22)           dv_i/dt = sum_j m_j (P_i + P_j - Pi_ij I + f_ij^n (R_i + R_j)) .
+//   grad energy                     de_i/dt = -sum_j m_j (P_i - Pi_ij I / 2 + f_ij^n (R_i + R_j) /
+//   2) : (v_ij (x) grad)
 // with P = sigma / rho^2 (tension positive), Pi_ij Monaghan's artificial viscosity, R the
 // Gray-Monaghan-Swift (2001) artificial stress, f_ij = W(r_ij)/W(dp). The energy equation is the
 // exact partner of the momentum equation, so total energy is conserved to time-integration error.
@@ -33,8 +34,8 @@
 #include <string>
 #include <vector>
 
-#include "geometry/case.hpp"
-#include "geometry/particle_set.hpp"
+#include "core/case.hpp"
+#include "core/particle_set.hpp"
 #include "solver/detail/neighbour_records.hpp"
 #include "solver/kernels.hpp"
 #include "solver/materials/material_library.hpp"
@@ -51,10 +52,10 @@ struct EnergyBudget {
 class Simulation {
  public:
   /// Sets up a run from a case and its layout (materials from case.materials_dir).
-  Simulation(const geometry::Case& c, const geometry::ParticleSet& layout);
+  Simulation(const core::Case& c, const core::ParticleSet& layout);
 
   /// Restores the exact state of a checkpoint written by write_checkpoint().
-  static Simulation from_checkpoint(const geometry::Case& c, const std::filesystem::path& checkpoint);
+  static Simulation from_checkpoint(const core::Case& c, const std::filesystem::path& checkpoint);
 
   /// Advances one time step of size min(dt_next(), limit). Returns the dt taken.
   double step(double limit = 1e300);
@@ -77,7 +78,7 @@ class Simulation {
   [[nodiscard]] std::optional<std::string> health() const;
 
   /// The particles with every field, in the layout's order (particle ids), at time().
-  [[nodiscard]] geometry::ParticleSet snapshot() const;
+  [[nodiscard]] core::ParticleSet snapshot() const;
 
   void write_checkpoint(const std::filesystem::path& file) const;
 
@@ -92,7 +93,8 @@ class Simulation {
   /// negated velocity of its source for each step's rates: the antisymmetric image of the body
   /// across the clamped face, so the velocity interpolates to zero there and the strain (and
   /// so the bending moment) carries on across it, as at a rigid wall. Otherwise velocity 0.
-  void fix_particles(const std::vector<std::int32_t>& layout_ids, const std::vector<std::int32_t>& mirror_of = {});
+  void fix_particles(const std::vector<std::int32_t>& layout_ids,
+                     const std::vector<std::int32_t>& mirror_of = {});
 
   /// Run bookkeeping saved with checkpoints (initial energy and momentum, output counters).
   std::map<std::string, double> run_info;
@@ -104,7 +106,7 @@ class Simulation {
   [[nodiscard]] const std::vector<std::int32_t>& bodies() const { return body_; }
   [[nodiscard]] const std::vector<std::int32_t>& ids() const { return id_; }
   [[nodiscard]] const std::vector<double>& masses() const { return m_; }
-  [[nodiscard]] const geometry::Case& case_definition() const { return case_; }
+  [[nodiscard]] const core::Case& case_definition() const { return case_; }
 
   /// Whether this build and CPU can run the AVX2 + FMA build of the pair passes (x86-64 with
   /// both; the environment variable SPHIELD_ISA=baseline turns it off for a run).
@@ -124,31 +126,39 @@ class Simulation {
   void update_materials(double dt);
   void compute_initial_rates();
   // The pair passes, each in a baseline and an AVX2 + FMA build (solver/detail/pair_passes.inc).
-  template <int D, bool Axi, bool Thermal, bool Correct> void gradient_pass();
-  template <int D, bool Axi, bool Thermal, bool Correct> void gradient_pass_fma();
-  template <int D, bool Axi> void gradient_pass_for();
-  template <int D, bool Axi, bool Correct> void force_pass();
-  template <int D, bool Axi, bool Correct> void force_pass_fma();
-  template <int D, bool Axi> void force_pass_for();
+  template <int D, bool Axi, bool Thermal, bool Correct>
+  void gradient_pass();
+  template <int D, bool Axi, bool Thermal, bool Correct>
+  void gradient_pass_fma();
+  template <int D, bool Axi>
+  void gradient_pass_for();
+  template <int D, bool Axi, bool Correct>
+  void force_pass();
+  template <int D, bool Axi, bool Correct>
+  void force_pass_fma();
+  template <int D, bool Axi>
+  void force_pass_for();
   void run_gradient_pass();
   void run_force_pass();
   void hourglass_pass();
   void compute_dt();
   /// An upper bound on how much closer any two particles (ghosts included) have come since the
   /// neighbour list was built, from the displacements' largest norm and bounding box.
-  [[nodiscard]] double max_relative_displacement(double max_disp2, const double lo[3], const double hi[3]) const;
+  [[nodiscard]] double max_relative_displacement(double max_disp2, const double lo[3],
+                                                 const double hi[3]) const;
   /// The step particle i allows before the CFL factor: min(h / v_sig, sqrt(h / |a|)).
   [[nodiscard]] double particle_dt(std::size_t i) const;
   void permute(const std::vector<std::uint32_t>& order);
   void apply_fixed();
   void apply_mirror_velocities();
   std::vector<std::uint8_t> fixed_;  // per real particle; empty when none is fixed
-  std::vector<std::int32_t> fixed_mirror_by_id_;  // by layout id: mirror source, -1 none; empty: none
+  std::vector<std::int32_t>
+      fixed_mirror_by_id_;  // by layout id: mirror source, -1 none; empty: none
   bool periodic_x_ = false;
   double periodic_lo_ = 0, periodic_hi_ = 0;
 
-  geometry::Case case_;
-  geometry::ParticleSet layout_meta_;   // names, case text, dimension (no particle data)
+  core::Case case_;
+  core::ParticleSet layout_meta_;  // names, case text, dimension (no particle data)
   int dim_ = 2;
   bool axi_ = false;
   bool mirror_x_ = false, mirror_y_ = false;
@@ -156,26 +166,26 @@ class Simulation {
   std::vector<Material> body_material_;  // by body id
   bool thermal_ = false;
   bool fma_ = fma_passes_available();  // run the AVX2 + FMA build of the pair passes
-  double q0_shape_ = 1;                  // kernel shape at the initial spacing (artificial stress)
+  double q0_shape_ = 1;                // kernel shape at the initial spacing (artificial stress)
 
-  std::size_t n_ = 0;       // real particles
-  std::size_t n_total_ = 0; // real + ghosts
+  std::size_t n_ = 0;        // real particles
+  std::size_t n_total_ = 0;  // real + ghosts
   // SoA particle fields; indices >= n_ are ghosts (mirror images of ghost_source_).
   std::vector<double> x_[3], v_[3], a_[3], x_build_[3];
   std::vector<double> m_, h_, h0_, rho_, e_, de_, cs_, vol_, temp_, kappa_, p_;
-  std::vector<double> rho_init_;         // layout density (the density floor's reference)
-  double density_floor_factor_ = 0.25;   // (h0 / h_max)^d
-  std::vector<double> P_[6], R_[6];      // sigma~/rho~^2 and artificial stress (xx yy zz xy xz yz)
+  std::vector<double> rho_init_;        // layout density (the density floor's reference)
+  double density_floor_factor_ = 0.25;  // (h0 / h_max)^d
+  std::vector<double> P_[6], R_[6];     // sigma~/rho~^2 and artificial stress (xx yy zz xy xz yz)
   std::vector<std::int32_t> body_, material_, id_;
   std::vector<std::uint8_t> failed_;
-  std::vector<MaterialPoint> state_;     // real particles
-  std::vector<Mat3> L_;                  // velocity gradient (real)
+  std::vector<MaterialPoint> state_;  // real particles
+  std::vector<Mat3> L_;               // velocity gradient (real)
   // solver.hourglass_stiffness > 0 only: the layout positions (reference configuration) and the
   // deformation gradient since then (real particles), and each body's shear modulus.
   std::vector<double> X0_[3];
   std::vector<Mat3> F_;
   std::vector<double> body_shear_;
-  std::vector<Mat3> corr_;               // force_correction: C_i (corrected grad = C_i grad W), real + ghosts
+  std::vector<Mat3> corr_;  // force_correction: C_i (corrected grad = C_i grad W), real + ghosts
   std::vector<double> cond_, grad_t2_, vsig_, drho_trace_, dh_trace_;
   std::vector<std::uint32_t> ghost_source_;
   std::vector<std::uint8_t> ghost_mirror_;  // bit 0: x -> -x, bit 1: y -> -y
@@ -199,11 +209,19 @@ class Simulation {
   std::vector<detail::GradientSums<3>> gradient_sums3_;
   std::vector<detail::ForceSums<2>> force_sums2_;
   std::vector<detail::ForceSums<3>> force_sums3_;
-  template <int D> std::vector<detail::GradientSums<D>>& gradient_sums() {
-    if constexpr (D == 3) return gradient_sums3_; else return gradient_sums2_;
+  template <int D>
+  std::vector<detail::GradientSums<D>>& gradient_sums() {
+    if constexpr (D == 3)
+      return gradient_sums3_;
+    else
+      return gradient_sums2_;
   }
-  template <int D> std::vector<detail::ForceSums<D>>& force_sums() {
-    if constexpr (D == 3) return force_sums3_; else return force_sums2_;
+  template <int D>
+  std::vector<detail::ForceSums<D>>& force_sums() {
+    if constexpr (D == 3)
+      return force_sums3_;
+    else
+      return force_sums2_;
   }
   // Packed per-particle copies of what the pair passes gather from neighbours (real + ghosts),
   // refilled at the start of each pass; 2-D and axisymmetric runs use the D = 2 arrays.
@@ -211,14 +229,22 @@ class Simulation {
   std::vector<detail::KinematicRecord<3>> kinematic3_;
   std::vector<detail::ForceRecord<2>> force2_;
   std::vector<detail::ForceRecord<3>> force3_;
-  template <int D> std::vector<detail::KinematicRecord<D>>& kinematic_records() {
-    if constexpr (D == 3) return kinematic3_; else return kinematic2_;
+  template <int D>
+  std::vector<detail::KinematicRecord<D>>& kinematic_records() {
+    if constexpr (D == 3)
+      return kinematic3_;
+    else
+      return kinematic2_;
   }
-  template <int D> std::vector<detail::ForceRecord<D>>& force_records() {
-    if constexpr (D == 3) return force3_; else return force2_;
+  template <int D>
+  std::vector<detail::ForceRecord<D>>& force_records() {
+    if constexpr (D == 3)
+      return force3_;
+    else
+      return force2_;
   }
   std::vector<double> a_old_[3];
-  std::vector<double> scratch_double_;            // permute() work arrays
+  std::vector<double> scratch_double_;  // permute() work arrays
   std::vector<std::int32_t> scratch_int_;
   std::vector<std::uint8_t> scratch_byte_;
   std::vector<MaterialPoint> scratch_state_;

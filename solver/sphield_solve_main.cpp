@@ -3,6 +3,9 @@
 //
 // Exit status: 0 done (or stopped at --max-steps), 2 bad input (one line "error: ..."), 1 an
 // I/O failure (disk full, ...: the previous checkpoint is kept), 3 the run went unstable.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -11,24 +14,22 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
-#include "geometry/particle_file.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
 #include "solver/run_output.hpp"
 
 namespace {
 
-namespace geo = sphield::geometry;
+namespace core = sphield::core;
 
 int run(int argc, char** argv) {
-  CLI::App app{"sphield-solve: SPH simulation of a hypervelocity impact on a shield.\n"
-               "Reads the case and its particle layout, writes RUN/summary.json, RUN/snapshots/*.h5,\n"
-               "RUN/vtk/*.vtu with RUN/particles.pvd (open in ParaView), and RUN/checkpoint.h5.\n"
-               "RUN must be empty (or absent): a run directory holds one run.",
-               "sphield-solve"};
+  CLI::App app{
+      "sphield-solve: SPH simulation of a hypervelocity impact on a shield.\n"
+      "Reads the case and its particle layout, writes RUN/summary.json, RUN/snapshots/*.h5,\n"
+      "RUN/vtk/*.vtu with RUN/particles.pvd (open in ParaView), and RUN/checkpoint.h5.\n"
+      "RUN must be empty (or absent): a run directory holds one run.",
+      "sphield-solve"};
   std::string case_file, layout_file, out_dir, restart;
   std::vector<std::string> overrides;
   std::optional<long long> threads;
@@ -37,16 +38,19 @@ int run(int argc, char** argv) {
   app.add_option("case", case_file, "case file (TOML)")->required();
   app.add_option("--layout", layout_file, "particle layout from sphield-layout (HDF5)");
   app.add_option("-o,--output", out_dir, "run directory to write (empty or absent)")->required();
-  app.add_option("--threads", threads,
-                 fmt::format("OpenMP threads, 1 to {} (default: all cores)", sphield::solver::max_threads));
+  app.add_option(
+      "--threads", threads,
+      fmt::format("OpenMP threads, 1 to {} (default: all cores)", sphield::solver::max_threads));
   app.add_option("--restart", restart, "continue from a checkpoint (RUN/checkpoint.h5)");
-  app.add_flag("--overwrite", overwrite,
-               "clear a non-empty run directory first (only what sphield-solve and sphield-post write)");
+  app.add_flag(
+      "--overwrite", overwrite,
+      "clear a non-empty run directory first (only what sphield-solve and sphield-post write)");
   app.add_option("--set", overrides, "override a case key, e.g. --set case.end_time=\"10 us\"");
   app.add_option("--max-steps", max_steps, "stop after this many steps, >= 1 (keeps a checkpoint)");
   app.add_flag("--quiet", quiet, "no progress lines");
   app.add_flag("--no-vtk", no_vtk, "skip the VTK series");
-  app.set_version_flag("--version", fmt::format("sphield-solve {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
+  app.set_version_flag("--version",
+                       fmt::format("sphield-solve {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -56,17 +60,19 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-solve --help)\n", sphield::geometry::one_line(e.what()));
+    fmt::print(stderr, "error: {} (see sphield-solve --help)\n", sphield::core::one_line(e.what()));
     return 2;
   }
   if (threads && (*threads < 1 || *threads > sphield::solver::max_threads)) {
-    throw geo::InputError(geo::input_error_text("", 0, "--threads", std::to_string(*threads),
-                                                fmt::format("must be in [1, {}]", sphield::solver::max_threads)));
+    throw core::InputError(
+        core::input_error_text("", 0, "--threads", std::to_string(*threads),
+                               fmt::format("must be in [1, {}]", sphield::solver::max_threads)));
   }
   if (max_steps && *max_steps < 1) {
-    throw geo::InputError(geo::input_error_text("", 0, "--max-steps", std::to_string(*max_steps), "must be >= 1"));
+    throw core::InputError(
+        core::input_error_text("", 0, "--max-steps", std::to_string(*max_steps), "must be >= 1"));
   }
-  const auto c = geo::read_case(case_file, overrides);
+  const auto c = core::read_case(case_file, overrides);
   sphield::solver::RunOptions opt;
   opt.output_dir = out_dir;
   opt.threads = threads ? static_cast<int>(*threads) : 0;
@@ -75,19 +81,20 @@ int run(int argc, char** argv) {
   opt.write_vtk = !no_vtk && c.output.vtk;
   if (max_steps) opt.max_steps = static_cast<std::uint64_t>(*max_steps);
   if (restart.empty() && layout_file.empty()) {
-    throw geo::InputError("--layout LAYOUT.h5 is required (or --restart)");
+    throw core::InputError("--layout LAYOUT.h5 is required (or --restart)");
   }
   if (!restart.empty()) opt.restart = restart;
-  geo::ParticleSet layout;
+  core::ParticleSet layout;
   if (!layout_file.empty()) {  // with --restart too: it must be this case's layout
     std::map<std::string, std::string> layout_text;
-    layout = geo::read_particle_file(layout_file, &layout_text);
+    layout = core::read_particle_file(layout_file, &layout_text);
     sphield::solver::check_layout_matches_case(c, layout_file, layout_text);
   }
   const auto result = sphield::solver::run_case(c, restart.empty() ? &layout : nullptr, opt);
   if (!quiet) {
     std::fprintf(stderr, "%s: %llu steps, %.4g s simulated, %.1f s wall\n", result.status.c_str(),
-                 static_cast<unsigned long long>(result.steps), result.simulated_time_s, result.wall_seconds);
+                 static_cast<unsigned long long>(result.steps), result.simulated_time_s,
+                 result.wall_seconds);
   }
   if (result.status.rfind("failed", 0) == 0) return 3;
   return 0;
@@ -101,11 +108,11 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   try {
     return run(argc, argv);
-  } catch (const sphield::geometry::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", sphield::geometry::one_line(e.what()).c_str());
+  } catch (const sphield::core::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", sphield::core::one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", sphield::geometry::one_line(e.what()).c_str());
+    std::fprintf(stderr, "error: %s\n", sphield::core::one_line(e.what()).c_str());
     return 1;
   }
 }

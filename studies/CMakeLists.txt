@@ -16,7 +16,7 @@ add_library(sphield_studies
 )
 add_library(sphield::studies ALIAS sphield_studies)
 target_link_libraries(sphield_studies
-  PUBLIC sphield::geometry nlohmann_json::nlohmann_json
+  PUBLIC sphield::core nlohmann_json::nlohmann_json
   PRIVATE sphield::warnings MPI::MPI_CXX Threads::Threads)
 
 add_executable(sphield-study sphield_study_main.cpp)

@@ -1,19 +1,22 @@
 #include "studies/ballistic_search.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-#include <fmt/format.h>
-
 namespace sphield::studies {
 
 std::string_view to_string(Verdict verdict) {
   switch (verdict) {
-    case Verdict::not_perforated: return "not_perforated";
-    case Verdict::perforated: return "perforated";
-    case Verdict::failed: return "failed";
+    case Verdict::not_perforated:
+      return "not_perforated";
+    case Verdict::perforated:
+      return "perforated";
+    case Verdict::failed:
+      return "failed";
   }
   return "failed";
 }
@@ -27,12 +30,18 @@ Verdict verdict_from_string(std::string_view text) {
 
 std::string_view to_string(SearchStatus status) {
   switch (status) {
-    case SearchStatus::running: return "running";
-    case SearchStatus::converged: return "converged";
-    case SearchStatus::max_runs: return "max_runs";
-    case SearchStatus::unbracketed: return "unbracketed";
-    case SearchStatus::failed_run: return "failed_run";
-    case SearchStatus::resolution_limit: return "resolution_limit";
+    case SearchStatus::running:
+      return "running";
+    case SearchStatus::converged:
+      return "converged";
+    case SearchStatus::max_runs:
+      return "max_runs";
+    case SearchStatus::unbracketed:
+      return "unbracketed";
+    case SearchStatus::failed_run:
+      return "failed_run";
+    case SearchStatus::resolution_limit:
+      return "resolution_limit";
   }
   return "running";
 }
@@ -50,7 +59,8 @@ std::optional<double> Bracket::relative_width() const {
 Bracket bracket_of(const std::vector<SearchRun>& runs) {
   Bracket b;
   for (const auto& r : runs) {
-    if (r.verdict == Verdict::perforated && (!b.upper_m || r.diameter_m < *b.upper_m)) b.upper_m = r.diameter_m;
+    if (r.verdict == Verdict::perforated && (!b.upper_m || r.diameter_m < *b.upper_m))
+      b.upper_m = r.diameter_m;
   }
   for (const auto& r : runs) {
     if (r.verdict != Verdict::not_perforated) continue;
@@ -112,8 +122,10 @@ BallisticLimitSearch::BallisticLimitSearch(const SearchSettings& settings, doubl
   if (!(s.lower_factor > 0 && s.upper_factor > s.lower_factor)) {
     throw std::invalid_argument("search: need 0 < lower_factor < upper_factor");
   }
-  if (!(s.widening_factor > 1.0)) throw std::invalid_argument("search: widening_factor must be > 1");
-  if (s.diameters_per_round < 1) throw std::invalid_argument("search: diameters_per_round must be >= 1");
+  if (!(s.widening_factor > 1.0))
+    throw std::invalid_argument("search: widening_factor must be > 1");
+  if (s.diameters_per_round < 1)
+    throw std::invalid_argument("search: diameters_per_round must be >= 1");
   if (s.max_runs < 1) throw std::invalid_argument("search: max_runs must be >= 1");
   if (!(s.min_diameter_m >= 0 && s.max_diameter_m > s.min_diameter_m)) {
     throw std::invalid_argument("search: need 0 <= min_diameter < max_diameter");
@@ -124,7 +136,8 @@ std::vector<double> BallisticLimitSearch::keep_new(std::vector<double> diameters
   std::vector<double> out;
   for (double d : diameters) {
     const double r = round_diameter(d);
-    const bool known = std::any_of(runs_.begin(), runs_.end(), [&](const SearchRun& run) { return run.diameter_m == r; });
+    const bool known = std::any_of(runs_.begin(), runs_.end(),
+                                   [&](const SearchRun& run) { return run.diameter_m == r; });
     if (known || std::find(out.begin(), out.end(), r) != out.end()) continue;
     out.push_back(r);
   }
@@ -141,7 +154,8 @@ std::vector<double> BallisticLimitSearch::propose() const {
     if (n == 1) {
       raw.push_back(a);
     } else {
-      for (int k = 0; k < n; ++k) raw.push_back(a * std::pow(b / a, static_cast<double>(k) / (n - 1)));
+      for (int k = 0; k < n; ++k)
+        raw.push_back(a * std::pow(b / a, static_cast<double>(k) / (n - 1)));
     }
     return keep_new(raw);
   }
@@ -149,7 +163,8 @@ std::vector<double> BallisticLimitSearch::propose() const {
   if (br.closed()) {
     const double lo = *br.lower_m;
     const double hi = *br.upper_m;
-    for (int k = 1; k <= n; ++k) raw.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / (n + 1)));
+    for (int k = 1; k <= n; ++k)
+      raw.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / (n + 1)));
     std::vector<double> inside;
     for (double d : keep_new(raw)) {
       if (d > lo && d < hi) inside.push_back(d);
@@ -199,7 +214,8 @@ std::vector<double> BallisticLimitSearch::next_round() {
 void BallisticLimitSearch::record(double diameter_m, Verdict verdict, std::string failure_mode) {
   const auto it = std::find(pending_.begin(), pending_.end(), diameter_m);
   if (it == pending_.end()) {
-    throw std::logic_error(fmt::format("search: diameter {} m was not proposed in this round", diameter_m));
+    throw std::logic_error(
+        fmt::format("search: diameter {} m was not proposed in this round", diameter_m));
   }
   pending_.erase(it);
   runs_.push_back({diameter_m, verdict, std::move(failure_mode), round_ - 1});
@@ -207,7 +223,8 @@ void BallisticLimitSearch::record(double diameter_m, Verdict verdict, std::strin
 }
 
 void BallisticLimitSearch::update_status() {
-  if (std::any_of(runs_.begin(), runs_.end(), [](const SearchRun& r) { return r.verdict == Verdict::failed; })) {
+  if (std::any_of(runs_.begin(), runs_.end(),
+                  [](const SearchRun& r) { return r.verdict == Verdict::failed; })) {
     status_ = SearchStatus::failed_run;
     return;
   }
@@ -224,7 +241,8 @@ int BallisticLimitSearch::estimated_remaining_runs() const {
   if (br.closed()) {
     runs = n * bisection_rounds(*br.upper_m / *br.lower_m, tol, n);
   } else {
-    const double ratio = runs_.empty() ? settings_.upper_factor / settings_.lower_factor : settings_.widening_factor;
+    const double ratio =
+        runs_.empty() ? settings_.upper_factor / settings_.lower_factor : settings_.widening_factor;
     runs = n * (1 + bisection_rounds(ratio, tol, n));
   }
   return std::min(runs, std::max(0, settings_.max_runs - static_cast<int>(runs_.size())));
@@ -236,7 +254,8 @@ BallisticLimitSearch run_search(const SearchSettings& settings, double ble_estim
   for (auto round = search.next_round(); !round.empty(); round = search.next_round()) {
     for (double d : round) {
       const Verdict v = evaluator(d, velocity_m_s, angle_rad);
-      search.record(d, v, v == Verdict::perforated ? "perforation" : (v == Verdict::failed ? "" : "none"));
+      search.record(
+          d, v, v == Verdict::perforated ? "perforation" : (v == Verdict::failed ? "" : "none"));
     }
   }
   return search;

@@ -40,17 +40,18 @@ namespace sphield::studies {
 /// Verdict of one run: the rear wall failed (perforation or detached spall), held, or the run
 /// itself failed (a binary exited non-zero, post.json missing or unreadable).
 enum class Verdict { not_perforated, perforated, failed };
-[[nodiscard]] std::string_view to_string(Verdict verdict);  // "not_perforated" | "perforated" | "failed"
+[[nodiscard]] std::string_view to_string(
+    Verdict verdict);  // "not_perforated" | "perforated" | "failed"
 [[nodiscard]] Verdict verdict_from_string(std::string_view text);  // throws std::invalid_argument
 
 struct SearchSettings {
   double relative_tolerance = 0.05;  // converged when (U - L) <= tol * sqrt(L U); [1e-4, 1]
   double lower_factor = 0.7;         // initial bracket [lower_factor d0, upper_factor d0]
   double upper_factor = 1.4;
-  double widening_factor = 2.0;      // > 1
-  int max_runs = 30;                 // per (velocity, angle); a round that would pass it is not started
-  int diameters_per_round = 1;       // n, normally the number of workers
-  double min_diameter_m = 0;         // widening stops below this ...
+  double widening_factor = 2.0;  // > 1
+  int max_runs = 30;             // per (velocity, angle); a round that would pass it is not started
+  int diameters_per_round = 1;   // n, normally the number of workers
+  double min_diameter_m = 0;     // widening stops below this ...
   double max_diameter_m = std::numeric_limits<double>::infinity();  // ... or above this
 };
 

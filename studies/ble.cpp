@@ -39,9 +39,12 @@ double checked_angle(double angle_rad) {
 
 std::string_view to_string(BleRegime regime) {
   switch (regime) {
-    case BleRegime::ballistic: return "ballistic";
-    case BleRegime::intermediate: return "intermediate";
-    case BleRegime::hypervelocity: return "hypervelocity";
+    case BleRegime::ballistic:
+      return "ballistic";
+    case BleRegime::intermediate:
+      return "intermediate";
+    case BleRegime::hypervelocity:
+      return "hypervelocity";
   }
   return "unknown";
 }
@@ -63,14 +66,19 @@ WhippleCgs whipple_cgs(const WhippleShield& sh, double rho_p) {
   require_positive("rear-wall thickness", sh.rear_wall_thickness_m);
   require_positive("rear-wall yield stress", sh.rear_wall_yield_pa);
   require_positive("projectile density", rho_p);
-  return {to_cm(sh.bumper_thickness_m), to_cm(sh.rear_wall_thickness_m), to_cm(sh.standoff_m),
-          to_g_cm3(rho_p), to_g_cm3(sh.bumper_density_kg_m3), to_ksi(sh.rear_wall_yield_pa)};
+  return {to_cm(sh.bumper_thickness_m),
+          to_cm(sh.rear_wall_thickness_m),
+          to_cm(sh.standoff_m),
+          to_g_cm3(rho_p),
+          to_g_cm3(sh.bumper_density_kg_m3),
+          to_ksi(sh.rear_wall_yield_pa)};
 }
 
 // Christiansen 1993 eq 9 (V_n <= 3 km/s), in cm.
 double whipple_ballistic_cm(const WhippleCgs& w, double v_km_s, double cos_t) {
   const double num = w.tw * std::sqrt(w.sigma / 40.0) + w.tb;
-  const double den = 0.6 * std::pow(cos_t, 5.0 / 3.0) * std::sqrt(w.rho_p) * std::pow(v_km_s, 2.0 / 3.0);
+  const double den =
+      0.6 * std::pow(cos_t, 5.0 / 3.0) * std::sqrt(w.rho_p) * std::pow(v_km_s, 2.0 / 3.0);
   return std::pow(num / den, 18.0 / 19.0);
 }
 
@@ -158,15 +166,20 @@ StuffedCgs stuffed_cgs(const StuffedWhippleShield& sh, double rho_p) {
   require_positive("rear-wall yield stress", sh.rear_wall_yield_pa);
   require_positive("K_H", sh.k_h);
   require_positive("projectile density", rho_p);
-  return {to_g_cm2(sh.areal_density_kg_m2), to_cm(sh.standoff_m), to_cm(sh.rear_wall_thickness_m),
-          to_g_cm3(sh.rear_wall_density_kg_m3), to_ksi(sh.rear_wall_yield_pa), to_g_cm3(rho_p),
+  return {to_g_cm2(sh.areal_density_kg_m2),
+          to_cm(sh.standoff_m),
+          to_cm(sh.rear_wall_thickness_m),
+          to_g_cm3(sh.rear_wall_density_kg_m3),
+          to_ksi(sh.rear_wall_yield_pa),
+          to_g_cm3(rho_p),
           sh.k_h};
 }
 
 // TM-2009-214785 eq 4-48 (high velocity), cm.
 double stuffed_high_cm(const StuffedCgs& s, double v, double cos_t) {
-  return s.k_h * std::cbrt(s.tw * s.rho_w) * std::pow(s.rho_p, -1.0 / 3.0) * std::pow(v, -1.0 / 3.0) *
-         std::pow(cos_t, -0.5) * std::pow(s.s, 2.0 / 3.0) * std::pow(s.sigma / 40.0, 1.0 / 6.0);
+  return s.k_h * std::cbrt(s.tw * s.rho_w) * std::pow(s.rho_p, -1.0 / 3.0) *
+         std::pow(v, -1.0 / 3.0) * std::pow(cos_t, -0.5) * std::pow(s.s, 2.0 / 3.0) *
+         std::pow(s.sigma / 40.0, 1.0 / 6.0);
 }
 
 // TM-2009-214785 eq 4-50 (low velocity), cm.
@@ -224,9 +237,13 @@ TripleCgs triple_cgs(const TripleWallShield& sh, double rho_p) {
   require_positive("rear-wall density", sh.rear_wall_density_kg_m3);
   require_positive("rear-wall yield stress", sh.rear_wall_yield_pa);
   require_positive("projectile density", rho_p);
-  return {to_cm(sh.bumper_thickness_m), to_g_cm3(sh.bumper_density_kg_m3), to_cm(sh.standoff_m),
-          to_cm(sh.rear_wall_thickness_m), to_g_cm3(sh.rear_wall_density_kg_m3),
-          to_ksi(sh.rear_wall_yield_pa), to_g_cm3(rho_p)};
+  return {to_cm(sh.bumper_thickness_m),
+          to_g_cm3(sh.bumper_density_kg_m3),
+          to_cm(sh.standoff_m),
+          to_cm(sh.rear_wall_thickness_m),
+          to_g_cm3(sh.rear_wall_density_kg_m3),
+          to_ksi(sh.rear_wall_yield_pa),
+          to_g_cm3(rho_p)};
 }
 
 /// The IADC coefficient set of one regime of eq 4-51.
@@ -246,8 +263,9 @@ TripleCoefficients triple_high(double sigma) {
 // Eq 4-51 for one coefficient set, cm.
 double triple_eq_cm(const TripleCgs& t, const TripleCoefficients& c, double v, double cos_t) {
   const double num = t.tw + c.k2 * std::pow(t.tb, c.mu) * std::pow(t.rho_b, c.theta2);
-  const double den = c.k1 * std::pow(t.rho_p, c.beta) * std::pow(v, c.gamma) * std::pow(cos_t, c.xi) *
-                     std::pow(t.rho_w, c.kappa) * std::pow(t.s, c.delta) * std::pow(t.rho_b, c.theta1);
+  const double den = c.k1 * std::pow(t.rho_p, c.beta) * std::pow(v, c.gamma) *
+                     std::pow(cos_t, c.xi) * std::pow(t.rho_w, c.kappa) * std::pow(t.s, c.delta) *
+                     std::pow(t.rho_b, c.theta1);
   return std::pow(num / den, 1.0 / c.lambda);
 }
 }  // namespace
@@ -292,34 +310,38 @@ Overloaded(F...) -> Overloaded<F...>;
 }  // namespace
 
 std::string ble_name(const BleModel& model) {
-  return std::visit(Overloaded{[](const WhippleShield&) { return std::string("whipple"); },
-                               [](const StuffedWhippleShield&) { return std::string("stuffed_whipple"); },
-                               [](const TripleWallShield&) { return std::string("triple_wall"); }},
-                    model);
+  return std::visit(
+      Overloaded{[](const WhippleShield&) { return std::string("whipple"); },
+                 [](const StuffedWhippleShield&) { return std::string("stuffed_whipple"); },
+                 [](const TripleWallShield&) { return std::string("triple_wall"); }},
+      model);
 }
 
 double critical_diameter(const BleModel& model, double projectile_density_kg_m3,
                          double velocity_m_s, double angle_rad) {
-  return std::visit(
-      Overloaded{[&](const WhippleShield& s) {
-                   return whipple_critical_diameter(s, projectile_density_kg_m3, velocity_m_s, angle_rad);
-                 },
-                 [&](const StuffedWhippleShield& s) {
-                   return stuffed_whipple_critical_diameter(s, projectile_density_kg_m3, velocity_m_s,
-                                                            angle_rad);
-                 },
-                 [&](const TripleWallShield& s) {
-                   return triple_wall_critical_diameter(s, projectile_density_kg_m3, velocity_m_s,
-                                                        angle_rad);
-                 }},
-      model);
+  return std::visit(Overloaded{[&](const WhippleShield& s) {
+                                 return whipple_critical_diameter(s, projectile_density_kg_m3,
+                                                                  velocity_m_s, angle_rad);
+                               },
+                               [&](const StuffedWhippleShield& s) {
+                                 return stuffed_whipple_critical_diameter(
+                                     s, projectile_density_kg_m3, velocity_m_s, angle_rad);
+                               },
+                               [&](const TripleWallShield& s) {
+                                 return triple_wall_critical_diameter(s, projectile_density_kg_m3,
+                                                                      velocity_m_s, angle_rad);
+                               }},
+                    model);
 }
 
 BleRegime regime(const BleModel& model, double velocity_m_s, double angle_rad) {
   return std::visit(
-      Overloaded{[&](const WhippleShield&) { return whipple_regime(velocity_m_s, angle_rad); },
-                 [&](const StuffedWhippleShield&) { return stuffed_whipple_regime(velocity_m_s, angle_rad); },
-                 [&](const TripleWallShield&) { return triple_wall_regime(velocity_m_s, angle_rad); }},
+      Overloaded{
+          [&](const WhippleShield&) { return whipple_regime(velocity_m_s, angle_rad); },
+          [&](const StuffedWhippleShield&) {
+            return stuffed_whipple_regime(velocity_m_s, angle_rad);
+          },
+          [&](const TripleWallShield&) { return triple_wall_regime(velocity_m_s, angle_rad); }},
       model);
 }
 
@@ -328,7 +350,8 @@ std::string ble_source(const BleModel& model) {
       Overloaded{
           [](const WhippleShield&) {
             return std::string(
-                "Christiansen Whipple BLE: Christiansen 1993, Int. J. Impact Eng. 14:145, eqs 9-12; "
+                "Christiansen Whipple BLE: Christiansen 1993, Int. J. Impact Eng. 14:145, eqs "
+                "9-12; "
                 "NASA/TM-2009-214785 eqs 4-23 to 4-26. Regimes V_n <= 3, 3-7 (linear in V_n), "
                 ">= 7 km/s; for angles above 65 deg d_c(65 deg) is used.");
           },
@@ -353,26 +376,33 @@ std::vector<BleParameter> ble_parameters(const BleModel& model) {
             return std::vector<BleParameter>{
                 {"bumper_thickness", s.bumper_thickness_m, "m", "tb, bumper thickness"},
                 {"bumper_density", s.bumper_density_kg_m3, "kg/m^3", "rho_b, bumper density"},
-                {"standoff", s.standoff_m, "m", "S, rear face of the bumper to the front face of the rear wall"},
+                {"standoff", s.standoff_m, "m",
+                 "S, rear face of the bumper to the front face of the rear wall"},
                 {"rear_wall_thickness", s.rear_wall_thickness_m, "m", "tw, rear-wall thickness"},
                 {"rear_wall_yield", s.rear_wall_yield_pa, "Pa", "sigma, rear-wall yield stress"}};
           },
           [](const StuffedWhippleShield& s) {
             return std::vector<BleParameter>{
-                {"areal_density", s.areal_density_kg_m2, "kg/m^2", "m_b, areal density of bumper + blanket + MLI"},
-                {"standoff", s.standoff_m, "m", "S, rear face of the bumper to the front face of the rear wall"},
+                {"areal_density", s.areal_density_kg_m2, "kg/m^2",
+                 "m_b, areal density of bumper + blanket + MLI"},
+                {"standoff", s.standoff_m, "m",
+                 "S, rear face of the bumper to the front face of the rear wall"},
                 {"rear_wall_thickness", s.rear_wall_thickness_m, "m", "tw, rear-wall thickness"},
-                {"rear_wall_density", s.rear_wall_density_kg_m3, "kg/m^3", "rho_w, rear-wall density"},
+                {"rear_wall_density", s.rear_wall_density_kg_m3, "kg/m^3",
+                 "rho_w, rear-wall density"},
                 {"rear_wall_yield", s.rear_wall_yield_pa, "Pa", "sigma, rear-wall yield stress"},
                 {"k_h", s.k_h, "1", "K_H, 0.6 (blanket 25-35 % of shield mass) or 0.45 (10-15 %)"}};
           },
           [](const TripleWallShield& s) {
             return std::vector<BleParameter>{
                 {"bumper_thickness", s.bumper_thickness_m, "m", "tb, all bumpers together"},
-                {"bumper_density", s.bumper_density_kg_m3, "kg/m^3", "rho_b, bumpers' thickness-weighted density"},
-                {"standoff", s.standoff_m, "m", "S, rear face of the first bumper to the front face of the rear wall"},
+                {"bumper_density", s.bumper_density_kg_m3, "kg/m^3",
+                 "rho_b, bumpers' thickness-weighted density"},
+                {"standoff", s.standoff_m, "m",
+                 "S, rear face of the first bumper to the front face of the rear wall"},
                 {"rear_wall_thickness", s.rear_wall_thickness_m, "m", "tw, rear-wall thickness"},
-                {"rear_wall_density", s.rear_wall_density_kg_m3, "kg/m^3", "rho_w, rear-wall density (enters with kappa = 0)"},
+                {"rear_wall_density", s.rear_wall_density_kg_m3, "kg/m^3",
+                 "rho_w, rear-wall density (enters with kappa = 0)"},
                 {"rear_wall_yield", s.rear_wall_yield_pa, "Pa", "sigma, rear-wall yield stress"}};
           }},
       model);
@@ -380,31 +410,35 @@ std::vector<BleParameter> ble_parameters(const BleModel& model) {
 
 BleValidity ble_validity(const BleModel& model) {
   return std::visit(
-      Overloaded{[](const WhippleShield&) {
-                   BleValidity v;
-                   v.velocity_measure = "normal_velocity";
-                   v.angle_cutoff_deg = whipple_cutoff_rad / deg;
-                   v.ballistic_max_m_s = 3000.0;
-                   v.hypervelocity_min_m_s = 7000.0;
-                   v.boundaries = "ballistic V_n <= 3, hypervelocity V_n >= 7 km/s, V_n = V cos(min(theta, 65 deg))";
-                   return v;
-                 },
-                 [](const StuffedWhippleShield&) {
-                   BleValidity v;
-                   v.velocity_measure = "velocity";
-                   v.ballistic_max_m_s = 2600.0;
-                   v.hypervelocity_min_m_s = 6500.0;
-                   v.boundaries = "ballistic V <= 2.6 (cos theta)^-0.5, hypervelocity V >= 6.5 (cos theta)^-0.75 km/s";
-                   return v;
-                 },
-                 [](const TripleWallShield&) {
-                   BleValidity v;
-                   v.velocity_measure = "normal_velocity";
-                   v.ballistic_max_m_s = 3000.0;
-                   v.hypervelocity_min_m_s = 7000.0;
-                   v.boundaries = "ballistic V_n < 3, hypervelocity V_n > 7 km/s, V_n = V cos theta";
-                   return v;
-                 }},
+      Overloaded{
+          [](const WhippleShield&) {
+            BleValidity v;
+            v.velocity_measure = "normal_velocity";
+            v.angle_cutoff_deg = whipple_cutoff_rad / deg;
+            v.ballistic_max_m_s = 3000.0;
+            v.hypervelocity_min_m_s = 7000.0;
+            v.boundaries =
+                "ballistic V_n <= 3, hypervelocity V_n >= 7 km/s, V_n = V cos(min(theta, 65 deg))";
+            return v;
+          },
+          [](const StuffedWhippleShield&) {
+            BleValidity v;
+            v.velocity_measure = "velocity";
+            v.ballistic_max_m_s = 2600.0;
+            v.hypervelocity_min_m_s = 6500.0;
+            v.boundaries =
+                "ballistic V <= 2.6 (cos theta)^-0.5, hypervelocity V >= 6.5 (cos theta)^-0.75 "
+                "km/s";
+            return v;
+          },
+          [](const TripleWallShield&) {
+            BleValidity v;
+            v.velocity_measure = "normal_velocity";
+            v.ballistic_max_m_s = 3000.0;
+            v.hypervelocity_min_m_s = 7000.0;
+            v.boundaries = "ballistic V_n < 3, hypervelocity V_n > 7 km/s, V_n = V cos theta";
+            return v;
+          }},
       model);
 }
 

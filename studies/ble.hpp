@@ -47,16 +47,16 @@ enum class BleRegime { ballistic, intermediate, hypervelocity };
 struct WhippleShield {
   double bumper_thickness_m = 0;
   double bumper_density_kg_m3 = 0;
-  double standoff_m = 0;              // rear of bumper to front of rear wall
+  double standoff_m = 0;  // rear of bumper to front of rear wall
   double rear_wall_thickness_m = 0;
-  double rear_wall_yield_pa = 0;      // σ, e.g. 57 ksi for 2219-T87
+  double rear_wall_yield_pa = 0;  // σ, e.g. 57 ksi for 2219-T87
 };
 
 /// Whipple critical diameter (m). Throws std::invalid_argument for non-positive inputs or
 /// |θ| >= 90°.
 [[nodiscard]] double whipple_critical_diameter(const WhippleShield& shield,
-                                               double projectile_density_kg_m3,
-                                               double velocity_m_s, double angle_rad);
+                                               double projectile_density_kg_m3, double velocity_m_s,
+                                               double angle_rad);
 [[nodiscard]] BleRegime whipple_regime(double velocity_m_s, double angle_rad);
 
 /// Christiansen 1993 sizing (design) equations 7-8, for a shield that just stops a projectile
@@ -84,16 +84,16 @@ struct WhippleSizing {
 //   between: linear interpolation in V between the two boundary velocities. No 65° cutoff.
 //   K_H = 0.6 for a blanket (Nextel + Kevlar) of 25-35 % of the shield mass, 0.45 for 10-15 %.
 //   m_b = areal density of bumper + Nextel + Kevlar + MLI.
-// Worked numbers (computed; they match pyBLOSSUM's reference sheet): bumper 0.2 cm 2219-T87 (ρ 2.851), Nextel
-// 0.4039 + Kevlar 0.4039 g/cm^2, S 11.43 cm, wall 0.48 cm 2219-T87 (360 MPa), ρp 2.8, K_H 0.6:
-// d_c(1, 3, 5, 7, 10 km/s; 0°) = 1.48622, 0.84319, 1.12900, 1.31058, 1.16367 cm.
+// Worked numbers (computed; they match pyBLOSSUM's reference sheet): bumper 0.2 cm 2219-T87
+// (ρ 2.851), Nextel 0.4039 + Kevlar 0.4039 g/cm^2, S 11.43 cm, wall 0.48 cm 2219-T87 (360 MPa),
+// ρp 2.8, K_H 0.6: d_c(1, 3, 5, 7, 10 km/s; 0°) = 1.48622, 0.84319, 1.12900, 1.31058, 1.16367 cm.
 struct StuffedWhippleShield {
-  double areal_density_kg_m2 = 0;     // m_b: bumper + blanket + MLI
-  double standoff_m = 0;              // S: rear of the bumper to front of the rear wall
+  double areal_density_kg_m2 = 0;  // m_b: bumper + blanket + MLI
+  double standoff_m = 0;           // S: rear of the bumper to front of the rear wall
   double rear_wall_thickness_m = 0;
   double rear_wall_density_kg_m3 = 0;
   double rear_wall_yield_pa = 0;
-  double k_h = 0.6;                   // 0.6 (blanket 25-35 % of shield mass) or 0.45 (10-15 %)
+  double k_h = 0.6;  // 0.6 (blanket 25-35 % of shield mass) or 0.45 (10-15 %)
 };
 [[nodiscard]] double stuffed_whipple_critical_diameter(const StuffedWhippleShield& shield,
                                                        double projectile_density_kg_m3,
@@ -111,11 +111,11 @@ struct StuffedWhippleShield {
 //   tb is all bumpers together; ρb their (mean) density; S the overall standoff from the rear of
 //   the first bumper to the front of the rear wall.
 struct TripleWallShield {
-  double bumper_thickness_m = 0;      // sum of all bumpers
+  double bumper_thickness_m = 0;  // sum of all bumpers
   double bumper_density_kg_m3 = 0;
   double standoff_m = 0;
   double rear_wall_thickness_m = 0;
-  double rear_wall_density_kg_m3 = 0; // enters with κ = 0 (kept for the record)
+  double rear_wall_density_kg_m3 = 0;  // enters with κ = 0 (kept for the record)
   double rear_wall_yield_pa = 0;
 };
 [[nodiscard]] double triple_wall_critical_diameter(const TripleWallShield& shield,
@@ -136,9 +136,9 @@ using BleModel = std::variant<WhippleShield, StuffedWhippleShield, TripleWallShi
 /// One input of a model as it is evaluated (study.json's ble.parameters): the struct field's
 /// name, its value in SI, the unit of that value and what it is.
 struct BleParameter {
-  std::string name;         // "bumper_thickness", "rear_wall_yield", "k_h", ...
-  double value = 0;         // SI
-  std::string unit;         // "m", "kg/m^3", "kg/m^2", "Pa", "1"
+  std::string name;  // "bumper_thickness", "rear_wall_yield", "k_h", ...
+  double value = 0;  // SI
+  std::string unit;  // "m", "kg/m^3", "kg/m^2", "Pa", "1"
   std::string description;
 };
 /// Every parameter of the model's struct, in declaration order (the projectile density is the

@@ -1,15 +1,14 @@
 #include "studies/case_runner.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-
-#include <unistd.h>
-
-#include <fmt/format.h>
 
 #include "studies/process.hpp"
 
@@ -31,8 +30,9 @@ fs::path find_binary(const std::string& name) {
     const fs::path p = dir / name;
     if (access(p.c_str(), X_OK) == 0) return fs::absolute(p);
   }
-  throw std::runtime_error(fmt::format("cannot find {} in {} ({})", name, dirs.front().string(),
-                                       std::getenv("SPHIELD_BIN") ? "$SPHIELD_BIN" : "next to sphield-study; set SPHIELD_BIN"));
+  throw std::runtime_error(fmt::format(
+      "cannot find {} in {} ({})", name, dirs.front().string(),
+      std::getenv("SPHIELD_BIN") ? "$SPHIELD_BIN" : "next to sphield-study; set SPHIELD_BIN"));
 }
 
 std::string read_text(const fs::path& file) {
@@ -58,10 +58,12 @@ Toolchain Toolchain::locate() {
 }
 
 std::string case_id(double velocity_m_s, double angle_rad, double diameter_m) {
-  return fmt::format("v{:.6g}_a{:.6g}_d{:.6g}mm", velocity_m_s, angle_rad * rad_to_deg, diameter_m * 1e3);
+  return fmt::format("v{:.6g}_a{:.6g}_d{:.6g}mm", velocity_m_s, angle_rad * rad_to_deg,
+                     diameter_m * 1e3);
 }
 
-std::vector<std::string> projectile_overrides(double diameter_m, double velocity_m_s, double angle_rad) {
+std::vector<std::string> projectile_overrides(double diameter_m, double velocity_m_s,
+                                              double angle_rad) {
   return {fmt::format("projectile.diameter=\"{} m\"", diameter_m),
           fmt::format("projectile.velocity=\"{} m/s\"", velocity_m_s),
           fmt::format("projectile.angle=\"{} rad\"", angle_rad)};
@@ -69,9 +71,16 @@ std::vector<std::string> projectile_overrides(double diameter_m, double velocity
 
 CaseCommands case_commands(const CaseSpec& spec, const RunnerConfig& config) {
   CaseCommands c;
-  const std::string case_file = (spec.case_file.empty() ? config.case_file : spec.case_file).string();
+  const std::string case_file =
+      (spec.case_file.empty() ? config.case_file : spec.case_file).string();
   c.layout = {case_file, "-o", "layout.h5"};
-  c.solve = {case_file, "--layout", "layout.h5", "-o", "run/", "--threads", std::to_string(config.threads)};
+  c.solve = {case_file,
+             "--layout",
+             "layout.h5",
+             "-o",
+             "run/",
+             "--threads",
+             std::to_string(config.threads)};
   for (const auto& o : spec.overrides) {
     c.layout.insert(c.layout.end(), {"--set", o});
     c.solve.insert(c.solve.end(), {"--set", o});
@@ -103,10 +112,13 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
   const bool own_directory = !config.case_directory.empty();
   r.directory = own_directory ? config.case_directory.string() : "cases/" + spec.id;
   r.host = host_name();
-  const fs::path dir = own_directory ? config.case_directory : config.study_directory / "cases" / spec.id;
+  const fs::path dir =
+      own_directory ? config.case_directory : config.study_directory / "cases" / spec.id;
   try {
     fs::create_directories(dir);
-    r.attempts = (own_directory ? read_attempts_file(dir) : read_attempts(config.study_directory, spec.id)) + 1;
+    r.attempts =
+        (own_directory ? read_attempts_file(dir) : read_attempts(config.study_directory, spec.id)) +
+        1;
     write_file_atomically(dir / "attempts", std::to_string(r.attempts) + "\n");
     // Clear what an interrupted attempt left (result.json cannot be here: it is final).
     for (const auto& entry : fs::directory_iterator(dir)) {
@@ -119,9 +131,10 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
   }
   const CaseCommands cmd = case_commands(spec, config);
   const std::string threads = std::to_string(config.threads);
-  write_file_atomically(dir / "command.txt", command_line(config.toolchain.layout, cmd.layout) + "\n" +
-                                                 command_line(config.toolchain.solve, cmd.solve) + "\n" +
-                                                 command_line(config.toolchain.post, cmd.post) + "\n");
+  write_file_atomically(dir / "command.txt",
+                        command_line(config.toolchain.layout, cmd.layout) + "\n" +
+                            command_line(config.toolchain.solve, cmd.solve) + "\n" +
+                            command_line(config.toolchain.post, cmd.post) + "\n");
   struct Stage {
     const char* name;
     const fs::path* exe;
@@ -130,7 +143,8 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
   const Stage stages[] = {{"layout", &config.toolchain.layout, &cmd.layout},
                           {"solve", &config.toolchain.solve, &cmd.solve},
                           {"post", &config.toolchain.post, &cmd.post}};
-  auto run_stage = [&](const char* name, const fs::path& exe, const std::vector<std::string>& args) {
+  auto run_stage = [&](const char* name, const fs::path& exe,
+                       const std::vector<std::string>& args) {
     ProcessSpec p;
     p.executable = exe;
     p.arguments = args;
@@ -142,7 +156,8 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
     r.wall_seconds += pr.wall_seconds;
     if (!pr.ok()) {
       r.verdict = Verdict::failed;
-      r.message = fmt::format("{}: {} (see {}/{}.log)", exe.filename().string(), pr.describe(), r.directory, name);
+      r.message = fmt::format("{}: {} (see {}/{}.log)", exe.filename().string(), pr.describe(),
+                              r.directory, name);
       return false;
     }
     return true;
@@ -154,8 +169,9 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
       const auto& perforated = r.post.at("perforated");
       if (!perforated.is_boolean()) throw std::runtime_error("\"perforated\" is not a boolean");
       r.verdict = perforated.get<bool>() ? Verdict::perforated : Verdict::not_perforated;
-      r.failure_mode = r.post.contains("failure_mode") ? r.post.at("failure_mode").get<std::string>()
-                                                       : (r.verdict == Verdict::perforated ? "perforation" : "none");
+      r.failure_mode = r.post.contains("failure_mode")
+                           ? r.post.at("failure_mode").get<std::string>()
+                           : (r.verdict == Verdict::perforated ? "perforation" : "none");
       r.message.clear();
     } catch (const std::exception& e) {
       r.verdict = Verdict::failed;
@@ -172,8 +188,10 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
   // Debris still on its way when the run ended: continue the run from its last checkpoint with a
   // later end time (the leading edge's distance to the rear wall at its speed, plus the study's
   // after-arrival time), up to config.max_extensions times.
-  const double rear_wall_front_m = spec.rear_wall_front_m > 0 ? spec.rear_wall_front_m : config.rear_wall_front_m;
-  for (int extension = 1; r.verdict == Verdict::not_perforated && rear_wall_front_m > 0; ++extension) {
+  const double rear_wall_front_m =
+      spec.rear_wall_front_m > 0 ? spec.rear_wall_front_m : config.rear_wall_front_m;
+  for (int extension = 1; r.verdict == Verdict::not_perforated && rear_wall_front_m > 0;
+       ++extension) {
     const auto why = inconclusive_reason(r.post, rear_wall_front_m);
     if (!why) break;
     if (extension > config.max_extensions) {
@@ -184,7 +202,9 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
     }
     double t_end = 0;
     try {
-      t_end = nlohmann::json::parse(read_text(dir / "run" / "summary.json")).at("simulated_time_s").get<double>();
+      t_end = nlohmann::json::parse(read_text(dir / "run" / "summary.json"))
+                  .at("simulated_time_s")
+                  .get<double>();
     } catch (const std::exception& e) {
       r.verdict = Verdict::failed;
       r.message = std::string("cannot read ") + r.directory + "/run/summary.json: " + e.what();
@@ -192,15 +212,17 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
     }
     const double position = r.post["debris_cloud"]["leading_edge_position_m"].get<double>();
     const double speed = r.post["debris_cloud"]["leading_edge_velocity_m_s"].get<double>();
-    const double new_end = t_end + 1.25 * (rear_wall_front_m - position) / speed + config.after_arrival_s;
-    std::vector<std::string> solve = {cmd.solve.front(), "--restart", "run/checkpoint.h5", "-o", "run/",
-                                      "--threads", threads};
+    const double new_end =
+        t_end + 1.25 * (rear_wall_front_m - position) / speed + config.after_arrival_s;
+    std::vector<std::string> solve = {
+        cmd.solve.front(), "--restart", "run/checkpoint.h5", "-o", "run/", "--threads", threads};
     for (const auto& o : spec.overrides) solve.insert(solve.end(), {"--set", o});
     solve.insert(solve.end(), {"--set", fmt::format("case.end_time=\"{} s\"", new_end)});
     const std::string tag = fmt::format("extend-{}", extension);
     {
       std::ofstream log(dir / "command.txt", std::ios::app);
-      log << "# " << *why << "\n" << command_line(config.toolchain.solve, solve) << "\n"
+      log << "# " << *why << "\n"
+          << command_line(config.toolchain.solve, solve) << "\n"
           << command_line(config.toolchain.post, cmd.post) << "\n";
     }
     if (!run_stage(("solve-" + tag).c_str(), config.toolchain.solve, solve)) return r;
@@ -211,9 +233,11 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
   return r;
 }
 
-std::optional<std::string> inconclusive_reason(const nlohmann::json& post, double rear_wall_front_m) {
+std::optional<std::string> inconclusive_reason(const nlohmann::json& post,
+                                               double rear_wall_front_m) {
   auto number = [&](const char* section, const char* key) -> std::optional<double> {
-    if (!post.is_object() || !post.contains(section) || !post[section].is_object()) return std::nullopt;
+    if (!post.is_object() || !post.contains(section) || !post[section].is_object())
+      return std::nullopt;
     const auto& s = post[section];
     if (!s.contains(key) || !s[key].is_number()) return std::nullopt;
     return s[key].get<double>();
@@ -223,10 +247,11 @@ std::optional<std::string> inconclusive_reason(const nlohmann::json& post, doubl
   const auto speed = number("debris_cloud", "leading_edge_velocity_m_s");
   if (!reached || *reached > 0 || !position || !speed) return std::nullopt;
   if (*position >= rear_wall_front_m || *speed <= 10.0) return std::nullopt;
-  return fmt::format("inconclusive: the debris cloud had not reached the rear wall when the run ended "
-                     "(leading edge at {:.1f} mm of {:.1f} mm, moving at {:.0f} m/s); lengthen the end time "
-                     "(study.timing) in a new study directory",
-                     *position * 1e3, rear_wall_front_m * 1e3, *speed);
+  return fmt::format(
+      "inconclusive: the debris cloud had not reached the rear wall when the run ended "
+      "(leading edge at {:.1f} mm of {:.1f} mm, moving at {:.0f} m/s); lengthen the end time "
+      "(study.timing) in a new study directory",
+      *position * 1e3, rear_wall_front_m * 1e3, *speed);
 }
 
 nlohmann::json to_json(const CaseResult& r) {

@@ -12,11 +12,10 @@
 // (keeping attempts) and runs the case again. A case with result.json is never run again.
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "studies/ballistic_search.hpp"
 
@@ -46,8 +45,8 @@ struct CaseSpec {
   std::vector<std::string> overrides;
   /// Per-case values for runners whose cases differ by more than the overrides (sphield-validate:
   /// one case file per test shot): used instead of RunnerConfig's when set.
-  std::filesystem::path case_file;   // empty: RunnerConfig::case_file
-  double rear_wall_front_m = 0;      // > 0: instead of RunnerConfig::rear_wall_front_m
+  std::filesystem::path case_file;  // empty: RunnerConfig::case_file
+  double rear_wall_front_m = 0;     // > 0: instead of RunnerConfig::rear_wall_front_m
 };
 
 /// Where and how: filled in by the process that runs the case.
@@ -55,9 +54,10 @@ struct RunnerConfig {
   std::filesystem::path study_directory;  // STUDY/
   std::filesystem::path case_file;        // absolute path of the base case
   Toolchain toolchain;
-  int threads = 1;                        // --threads for sphield-solve (and OMP_NUM_THREADS)
+  int threads = 1;  // --threads for sphield-solve (and OMP_NUM_THREADS)
   /// Front face of the rear wall in the case frame (first layer's front at 0); > 0 turns on the
-  /// check that a "not perforated" run saw the debris reach the rear wall (see inconclusive_reason).
+  /// check that a "not perforated" run saw the debris reach the rear wall (see
+  /// inconclusive_reason).
   double rear_wall_front_m = 0;
   /// A run whose debris had not reached the rear wall (inconclusive_reason) is continued from its
   /// checkpoint up to this many times, each to the time the leading edge needs at its speed (x1.25)
@@ -77,7 +77,8 @@ struct RunnerConfig {
 /// was still short of it (debris_cloud.leading_edge_position_m < rear_wall_front_m) and moving
 /// (leading_edge_velocity_m_s > 10 m/s) when the run ended: the end time was too short. Such a
 /// run gets the verdict "failed" with this reason. Fields that post.json lacks pass the check.
-[[nodiscard]] std::optional<std::string> inconclusive_reason(const nlohmann::json& post, double rear_wall_front_m);
+[[nodiscard]] std::optional<std::string> inconclusive_reason(const nlohmann::json& post,
+                                                             double rear_wall_front_m);
 
 struct CaseResult {
   std::string id;
@@ -85,15 +86,15 @@ struct CaseResult {
   double velocity_m_s = 0;
   double angle_rad = 0;
   Verdict verdict = Verdict::failed;
-  std::string failure_mode;        // post.json's, "" when the run failed
-  std::string message;             // why it failed ("sphield-solve: exit status 1, see solve.log")
-  int extensions = 0;              // end-time extensions the run needed (see RunnerConfig)
-  double wall_seconds = 0;         // layout + solve + post
-  int attempts = 1;                // starts of this case, this one included
+  std::string failure_mode;  // post.json's, "" when the run failed
+  std::string message;       // why it failed ("sphield-solve: exit status 1, see solve.log")
+  int extensions = 0;        // end-time extensions the run needed (see RunnerConfig)
+  double wall_seconds = 0;   // layout + solve + post
+  int attempts = 1;          // starts of this case, this one included
   int threads = 1;
-  std::string directory;           // relative to the study directory: "cases/<id>"
-  std::string host;                // where it ran (hostname, MPI rank)
-  nlohmann::json post;             // post.json as written by sphield-post (null if none)
+  std::string directory;  // relative to the study directory: "cases/<id>"
+  std::string host;       // where it ran (hostname, MPI rank)
+  nlohmann::json post;    // post.json as written by sphield-post (null if none)
 };
 
 /// "v6500_a0_d3.125mm": velocity in m/s, angle in degrees, diameter in mm, each with up to 6
@@ -124,6 +125,7 @@ struct CaseCommands {
                                                     const std::string& id);
 void store_result(const std::filesystem::path& study_directory, const CaseResult& result);
 /// cases/<id>/attempts (0 if never started).
-[[nodiscard]] int read_attempts(const std::filesystem::path& study_directory, const std::string& id);
+[[nodiscard]] int read_attempts(const std::filesystem::path& study_directory,
+                                const std::string& id);
 
 }  // namespace sphield::studies

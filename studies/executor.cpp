@@ -1,10 +1,9 @@
 #include "studies/executor.hpp"
 
-#include <algorithm>
-
+#include <fmt/format.h>
 #include <sched.h>
 
-#include <fmt/format.h>
+#include <algorithm>
 
 namespace sphield::studies {
 
@@ -15,9 +14,7 @@ int usable_cores() {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-int threads_per_worker(int workers) {
-  return std::max(1, usable_cores() / std::max(1, workers));
-}
+int threads_per_worker(int workers) { return std::max(1, usable_cores() / std::max(1, workers)); }
 
 LocalExecutor::LocalExecutor(int workers, RunnerConfig config)
     : workers_(std::max(1, workers)), config_(std::move(config)) {
@@ -31,7 +28,8 @@ LocalExecutor::~LocalExecutor() {
     queue_.clear();
   }
   work_ready_.notify_all();
-  for (auto& t : threads_) t.join();  // a running case finishes first (its child must not be orphaned)
+  for (auto& t : threads_)
+    t.join();  // a running case finishes first (its child must not be orphaned)
 }
 
 void LocalExecutor::submit(const CaseSpec& spec) {
@@ -61,8 +59,8 @@ int LocalExecutor::queued() const {
 }
 
 std::string LocalExecutor::describe() const {
-  return fmt::format("{} local worker{} x {} thread{}", workers_, workers_ == 1 ? "" : "s", config_.threads,
-                     config_.threads == 1 ? "" : "s");
+  return fmt::format("{} local worker{} x {} thread{}", workers_, workers_ == 1 ? "" : "s",
+                     config_.threads, config_.threads == 1 ? "" : "s");
 }
 
 void LocalExecutor::work() {
@@ -97,7 +95,9 @@ std::vector<CaseResult> FunctionExecutor::collect(std::chrono::milliseconds /*wa
     r.velocity_m_s = spec.velocity_m_s;
     r.angle_rad = spec.angle_rad;
     r.verdict = evaluator_(spec.diameter_m, spec.velocity_m_s, spec.angle_rad);
-    r.failure_mode = r.verdict == Verdict::perforated ? "perforation" : (r.verdict == Verdict::failed ? "" : "none");
+    r.failure_mode = r.verdict == Verdict::perforated
+                         ? "perforation"
+                         : (r.verdict == Verdict::failed ? "" : "none");
     if (r.verdict == Verdict::failed) r.message = "evaluator: failed";
     r.directory = "cases/" + spec.id;
     r.host = "in-process";

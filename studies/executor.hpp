@@ -2,7 +2,8 @@
 // Where a study's cases run. The coordinator (study_driver) submits cases and collects their
 // results; an executor decides where they run:
 //   LocalExecutor     N worker threads on this machine, each running one case at a time as
-//                     child processes (layout -> solve -> post); threads per case = max(1, cores/N).
+//                     child processes (layout -> solve -> post); threads per case = max(1,
+//                     cores/N).
 //   FunctionExecutor  no processes: a verdict from an Evaluator (tests of the driver).
 //   MpiExecutor       (studies/mpi_executor.hpp) cases spread over MPI ranks.
 // The coordinator writes result.json for every collected result, so a result is durable only
@@ -77,7 +78,8 @@ class LocalExecutor final : public Executor {
 /// search was told, so rounds look the same as with that many workers.
 class FunctionExecutor final : public Executor {
  public:
-  FunctionExecutor(int slots, Evaluator evaluator) : slots_(slots), evaluator_(std::move(evaluator)) {}
+  FunctionExecutor(int slots, Evaluator evaluator)
+      : slots_(slots), evaluator_(std::move(evaluator)) {}
   [[nodiscard]] int slots() const override { return slots_; }
   void submit(const CaseSpec& spec) override { queue_.push_back(spec); }
   [[nodiscard]] std::vector<CaseResult> collect(std::chrono::milliseconds wait) override;

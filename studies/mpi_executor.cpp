@@ -1,14 +1,13 @@
 #include "studies/mpi_executor.hpp"
 
+#include <fmt/format.h>
+#include <mpi.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <deque>
 #include <thread>
 #include <vector>
-
-#include <mpi.h>
-
-#include <fmt/format.h>
 
 namespace sphield::studies {
 namespace {
@@ -35,21 +34,31 @@ std::string receive_text(const MPI_Status& probed) {
   int count = 0;
   MPI_Get_count(&probed, MPI_CHAR, &count);
   std::string text(static_cast<std::size_t>(count), '\0');
-  MPI_Recv(text.data(), count, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(text.data(), count, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   return text;
 }
 
 }  // namespace
 
 nlohmann::json to_json(const CaseSpec& s) {
-  return {{"id", s.id}, {"diameter_m", s.diameter_m}, {"velocity_m_s", s.velocity_m_s}, {"angle_rad", s.angle_rad},
-          {"overrides", s.overrides}, {"case_file", s.case_file.string()}, {"rear_wall_front_m", s.rear_wall_front_m}};
+  return {{"id", s.id},
+          {"diameter_m", s.diameter_m},
+          {"velocity_m_s", s.velocity_m_s},
+          {"angle_rad", s.angle_rad},
+          {"overrides", s.overrides},
+          {"case_file", s.case_file.string()},
+          {"rear_wall_front_m", s.rear_wall_front_m}};
 }
 
 CaseSpec case_spec_from_json(const nlohmann::json& j) {
-  return {j.at("id").get<std::string>(), j.at("diameter_m").get<double>(), j.at("velocity_m_s").get<double>(),
-          j.at("angle_rad").get<double>(), j.at("overrides").get<std::vector<std::string>>(),
-          j.value("case_file", std::string()), j.value("rear_wall_front_m", 0.0)};
+  return {j.at("id").get<std::string>(),
+          j.at("diameter_m").get<double>(),
+          j.at("velocity_m_s").get<double>(),
+          j.at("angle_rad").get<double>(),
+          j.at("overrides").get<std::vector<std::string>>(),
+          j.value("case_file", std::string()),
+          j.value("rear_wall_front_m", 0.0)};
 }
 
 MpiSession::MpiSession(int& argc, char**& argv) {
@@ -76,9 +85,9 @@ void MpiSession::abort(int code) const {
 
 struct MpiExecutor::State {
   const MpiSession& session;
-  LocalExecutor local;       // rank 0's own slot
+  LocalExecutor local;  // rank 0's own slot
   std::deque<CaseSpec> queue;
-  std::vector<bool> busy;    // by rank; busy[0] unused
+  std::vector<bool> busy;  // by rank; busy[0] unused
   int remote_running = 0;
   State(const MpiSession& s, RunnerConfig config)
       : session(s), local(1, std::move(config)), busy(static_cast<std::size_t>(s.size()), false) {}
@@ -138,13 +147,16 @@ std::vector<CaseResult> MpiExecutor::collect(std::chrono::milliseconds wait) {
 
 int MpiExecutor::running() const { return state_->remote_running + state_->local.running(); }
 
-int MpiExecutor::queued() const { return static_cast<int>(state_->queue.size()) + state_->local.queued(); }
+int MpiExecutor::queued() const {
+  return static_cast<int>(state_->queue.size()) + state_->local.queued();
+}
 
 int MpiExecutor::threads_per_case() const { return state_->local.threads_per_case(); }
 
 std::string MpiExecutor::describe() const {
-  return fmt::format("{} MPI ranks (rank 0 coordinates and runs cases too), {} thread(s) per case on rank 0",
-                     state_->session.size(), state_->local.threads_per_case());
+  return fmt::format(
+      "{} MPI ranks (rank 0 coordinates and runs cases too), {} thread(s) per case on rank 0",
+      state_->session.size(), state_->local.threads_per_case());
 }
 
 void run_mpi_worker(const MpiSession& session, const RunnerConfig& config) {

@@ -1,5 +1,7 @@
 #include "studies/overlay.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -7,15 +9,13 @@
 #include <map>
 #include <numbers>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "studies/ble.hpp"
 #include "studies/detail/driver_support.hpp"
 
 namespace sphield::studies {
 namespace fs = std::filesystem;
-using geometry::InputError;
+using core::InputError;
 
 using detail::split_csv_line;
 
@@ -30,12 +30,14 @@ struct Column {
   bool required;
 };
 constexpr Column columns[] = {
-    {"source", "-", false},         {"shotID", "-", false},       {"proj_mat", "", false},
-    {"proj_density", "g/cm3", true}, {"proj_diam", "cm", true},    {"angle", "deg", true},
-    {"velocity", "km/s", true},     {"MLI_AD", "g/cm2", false},   {"bumper_thick", "cm", true},
-    {"bumper_density", "g/cm3", true}, {"stuffing_AD", "g/cm2", false}, {"standoff", "cm", true},
-    {"wall_thick", "cm", true},     {"wall_density", "g/cm3", true}, {"wall_yield", "ksi", false},
-    {"result", "", true},
+    {"source", "-", false},          {"shotID", "-", false},
+    {"proj_mat", "", false},         {"proj_density", "g/cm3", true},
+    {"proj_diam", "cm", true},       {"angle", "deg", true},
+    {"velocity", "km/s", true},      {"MLI_AD", "g/cm2", false},
+    {"bumper_thick", "cm", true},    {"bumper_density", "g/cm3", true},
+    {"stuffing_AD", "g/cm2", false}, {"standoff", "cm", true},
+    {"wall_thick", "cm", true},      {"wall_density", "g/cm3", true},
+    {"wall_yield", "ksi", false},    {"result", "", true},
 };
 
 double relative_difference(double a, double b) { return std::abs(a - b) / std::abs(b); }
@@ -44,12 +46,16 @@ double relative_difference(double a, double b) { return std::abs(a - b) / std::a
 
 std::vector<TestShot> read_test_shots(const fs::path& csv, std::vector<SkippedShot>* skipped) {
   std::ifstream in(csv);
-  if (!in) throw InputError(geometry::input_error_text(csv.string(), 0, "", "", "cannot read the test-shot CSV"));
-  auto fail = [&](int line, const std::string& key, const std::string& value, const std::string& reason) {
-    throw InputError(geometry::input_error_text(csv.string(), line, key, value, reason));
+  if (!in)
+    throw InputError(
+        core::input_error_text(csv.string(), 0, "", "", "cannot read the test-shot CSV"));
+  auto fail = [&](int line, const std::string& key, const std::string& value,
+                  const std::string& reason) {
+    throw InputError(core::input_error_text(csv.string(), line, key, value, reason));
   };
   std::string header_line, units_line;
-  if (!std::getline(in, header_line) || !std::getline(in, units_line)) fail(1, "", "", "needs a header row and a units row");
+  if (!std::getline(in, header_line) || !std::getline(in, units_line))
+    fail(1, "", "", "needs a header row and a units row");
   if (header_line.starts_with("\xEF\xBB\xBF")) header_line.erase(0, 3);  // UTF-8 byte order mark
   const auto header = split_csv_line(header_line);
   const auto units = split_csv_line(units_line);
@@ -57,7 +63,8 @@ std::vector<TestShot> read_test_shots(const fs::path& csv, std::vector<SkippedSh
   for (std::size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
   for (const auto& c : columns) {
     const auto it = index.find(c.name);
-    if (it == index.end()) fail(1, c.name, "", "missing column (schema of shared/data/stuffed_whipple_tests.csv)");
+    if (it == index.end())
+      fail(1, c.name, "", "missing column (schema of shared/data/stuffed_whipple_tests.csv)");
     const std::string unit = it->second < units.size() ? units[it->second] : "";
     if (std::string(c.unit) != "-" && unit != c.unit) {
       fail(2, c.name, unit, fmt::format("the units row must give '{}' for this column", c.unit));
@@ -83,7 +90,8 @@ std::vector<TestShot> read_test_shots(const fs::path& csv, std::vector<SkippedSh
       }
       double v = 0;
       const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-      if (ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(v)) fail(line_number, name, t, "not a number");
+      if (ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(v))
+        fail(line_number, name, t, "not a number");
       return v;
     };
     TestShot s;
@@ -122,33 +130,42 @@ std::vector<TestShot> read_test_shots(const fs::path& csv, std::vector<SkippedSh
 }
 
 bool shield_is_close(const TestShot& shot, const ShieldSummary& sh, const OverlaySettings& o) {
-  if (relative_difference(shot.bumper_thickness_m, sh.bumper_thickness_m) > o.thickness_tolerance) return false;
-  if (relative_difference(shot.rear_wall_thickness_m, sh.rear_wall_thickness_m) > o.thickness_tolerance) return false;
-  if (relative_difference(shot.bumper_density_kg_m3, sh.bumper_density_kg_m3) > o.density_tolerance) return false;
-  if (relative_difference(shot.rear_wall_density_kg_m3, sh.rear_wall_density_kg_m3) > o.density_tolerance) return false;
+  if (relative_difference(shot.bumper_thickness_m, sh.bumper_thickness_m) > o.thickness_tolerance)
+    return false;
+  if (relative_difference(shot.rear_wall_thickness_m, sh.rear_wall_thickness_m) >
+      o.thickness_tolerance)
+    return false;
+  if (relative_difference(shot.bumper_density_kg_m3, sh.bumper_density_kg_m3) > o.density_tolerance)
+    return false;
+  if (relative_difference(shot.rear_wall_density_kg_m3, sh.rear_wall_density_kg_m3) >
+      o.density_tolerance)
+    return false;
   if (relative_difference(shot.standoff_m, sh.standoff_m) > o.standoff_tolerance) return false;
   const double shot_ad = shot.stuffing_areal_density_kg_m2 + shot.mli_areal_density_kg_m2;
   if (sh.intermediate_areal_density_kg_m2 <= 0) return shot_ad <= 0;
-  return relative_difference(shot_ad, sh.intermediate_areal_density_kg_m2) <= o.areal_density_tolerance;
+  return relative_difference(shot_ad, sh.intermediate_areal_density_kg_m2) <=
+         o.areal_density_tolerance;
 }
 
 nlohmann::json overlay_json(const StudyDefinition& study, const std::vector<TestShot>& shots,
-                            const std::vector<SkippedShot>& skipped, const std::vector<CaseResult>& runs,
+                            const std::vector<SkippedShot>& skipped,
+                            const std::vector<CaseResult>& runs,
                             const std::vector<CurvePoint>& curve) {
   const OverlaySettings& o = *study.overlay;
   nlohmann::json out;
   out["csv"] = o.csv.string();
-  out["rule"] = {{"thickness_tolerance", o.thickness_tolerance},
-                 {"density_tolerance", o.density_tolerance},
-                 {"standoff_tolerance", o.standoff_tolerance},
-                 {"areal_density_tolerance", o.areal_density_tolerance},
-                 {"velocity_tolerance", o.velocity_tolerance},
-                 {"angle_tolerance_deg", o.angle_tolerance_rad / deg},
-                 {"diameter_tolerance", o.diameter_tolerance},
-                 {"description",
-                  "shield close: bumper and rear-wall thickness, density, standoff and stuffing+MLI areal "
-                  "density within the relative tolerances; verdict from a run at the same velocity, angle and "
-                  "diameter, else from the simulated curve (d >= d_c interpolated in velocity)"}};
+  out["rule"] = {
+      {"thickness_tolerance", o.thickness_tolerance},
+      {"density_tolerance", o.density_tolerance},
+      {"standoff_tolerance", o.standoff_tolerance},
+      {"areal_density_tolerance", o.areal_density_tolerance},
+      {"velocity_tolerance", o.velocity_tolerance},
+      {"angle_tolerance_deg", o.angle_tolerance_rad / deg},
+      {"diameter_tolerance", o.diameter_tolerance},
+      {"description",
+       "shield close: bumper and rear-wall thickness, density, standoff and stuffing+MLI areal "
+       "density within the relative tolerances; verdict from a run at the same velocity, angle and "
+       "diameter, else from the simulated curve (d >= d_c interpolated in velocity)"}};
   out["shots_in_file"] = shots.size();
   nlohmann::json skipped_rows = nlohmann::json::array();
   for (const auto& k : skipped) skipped_rows.push_back({{"line", k.line}, {"reason", k.reason}});
@@ -167,13 +184,15 @@ nlohmann::json overlay_json(const StudyDefinition& study, const std::vector<Test
                         {"angle_deg", shot.angle_rad / deg},
                         {"test_perforated", shot.perforated}};
     const bool same_projectile =
-        relative_difference(shot.projectile_density_kg_m3, study.projectile_density_kg_m3) <= o.density_tolerance;
+        relative_difference(shot.projectile_density_kg_m3, study.projectile_density_kg_m3) <=
+        o.density_tolerance;
     e["same_projectile_density"] = same_projectile;
     // The BLE for the shot's own projectile density (the shot's d_c, not the study's).
     e["ble_diameter_m"] = nullptr;
     if (study.has_ble) {
       try {
-        const double dc = critical_diameter(study.ble, shot.projectile_density_kg_m3, shot.velocity_m_s, shot.angle_rad);
+        const double dc = critical_diameter(study.ble, shot.projectile_density_kg_m3,
+                                            shot.velocity_m_s, shot.angle_rad);
         e["ble_diameter_m"] = dc;
         e["ble_perforated"] = shot.diameter_m >= dc;
       } catch (const std::invalid_argument&) {
@@ -187,20 +206,28 @@ nlohmann::json overlay_json(const StudyDefinition& study, const std::vector<Test
       if (relative_difference(r.velocity_m_s, shot.velocity_m_s) > o.velocity_tolerance) continue;
       if (std::abs(r.angle_rad - shot.angle_rad) > o.angle_tolerance_rad) continue;
       if (relative_difference(r.diameter_m, shot.diameter_m) > o.diameter_tolerance) continue;
-      if (best == nullptr || std::abs(r.diameter_m - shot.diameter_m) < std::abs(best->diameter_m - shot.diameter_m)) best = &r;
+      if (best == nullptr ||
+          std::abs(r.diameter_m - shot.diameter_m) < std::abs(best->diameter_m - shot.diameter_m))
+        best = &r;
     }
     std::optional<bool> simulated;
     if (best != nullptr) {
       simulated = best->verdict == Verdict::perforated;
-      e["simulated"] = {{"from", "run"}, {"id", best->id}, {"perforated", *simulated}, {"failure_mode", best->failure_mode}};
+      e["simulated"] = {{"from", "run"},
+                        {"id", best->id},
+                        {"perforated", *simulated},
+                        {"failure_mode", best->failure_mode}};
     } else {
       // The curve at the shot's angle, interpolated in velocity.
       std::vector<CurvePoint> same_angle;
       for (const auto& p : curve) {
-        if (p.critical_diameter_m && std::abs(p.angle_rad - shot.angle_rad) <= o.angle_tolerance_rad) same_angle.push_back(p);
+        if (p.critical_diameter_m &&
+            std::abs(p.angle_rad - shot.angle_rad) <= o.angle_tolerance_rad)
+          same_angle.push_back(p);
       }
-      std::sort(same_angle.begin(), same_angle.end(),
-                [](const CurvePoint& a, const CurvePoint& b) { return a.velocity_m_s < b.velocity_m_s; });
+      std::sort(same_angle.begin(), same_angle.end(), [](const CurvePoint& a, const CurvePoint& b) {
+        return a.velocity_m_s < b.velocity_m_s;
+      });
       std::optional<double> dc;
       std::string how;
       for (std::size_t i = 0; i + 1 < same_angle.size(); ++i) {

@@ -17,11 +17,10 @@
 // within velocity_tolerance), d >= d_c meaning perforated. Shots whose projectile density
 // differs from the study's (density_tolerance) are listed but left out of the agreement count.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "studies/case_runner.hpp"
 #include "studies/study_file.hpp"
@@ -29,7 +28,7 @@
 namespace sphield::studies {
 
 struct TestShot {
-  int line = 0;                       // in the CSV file
+  int line = 0;  // in the CSV file
   std::string source, shot_id, projectile_material;
   double projectile_density_kg_m3 = 0;
   double diameter_m = 0;
@@ -42,7 +41,7 @@ struct TestShot {
   double standoff_m = 0;
   double rear_wall_thickness_m = 0;
   double rear_wall_density_kg_m3 = 0;
-  double rear_wall_yield_pa = 0;      // 0 when the row leaves it empty
+  double rear_wall_yield_pa = 0;  // 0 when the row leaves it empty
   bool perforated = false;
 };
 
@@ -53,13 +52,14 @@ struct SkippedShot {
 };
 
 /// Reads the CSV; a missing column, a units row that differs from the schema's (cm, g/cm3,
-/// km/s, deg, g/cm2, ksi) or an unreadable number is a geometry::InputError naming the line.
+/// km/s, deg, g/cm2, ksi) or an unreadable number is a core::InputError naming the line.
 /// Rows with an empty required value are left out and listed in *skipped (if given).
 [[nodiscard]] std::vector<TestShot> read_test_shots(const std::filesystem::path& csv,
                                                     std::vector<SkippedShot>* skipped = nullptr);
 
 /// Whether a shot's shield is close to the study's (see above).
-[[nodiscard]] bool shield_is_close(const TestShot& shot, const ShieldSummary& shield, const OverlaySettings& o);
+[[nodiscard]] bool shield_is_close(const TestShot& shot, const ShieldSummary& shield,
+                                   const OverlaySettings& o);
 
 /// One point of the simulated curve, for the prediction.
 struct CurvePoint {
@@ -69,7 +69,8 @@ struct CurvePoint {
 };
 
 /// The overlay section of study.json: settings, counts and one entry per close shot.
-[[nodiscard]] nlohmann::json overlay_json(const StudyDefinition& study, const std::vector<TestShot>& shots,
+[[nodiscard]] nlohmann::json overlay_json(const StudyDefinition& study,
+                                          const std::vector<TestShot>& shots,
                                           const std::vector<SkippedShot>& skipped,
                                           const std::vector<CaseResult>& runs,
                                           const std::vector<CurvePoint>& curve);

@@ -1,19 +1,18 @@
 #include "studies/process.hpp"
 
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <string_view>
-
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fmt/format.h>
 
 extern char** environ;
 
@@ -24,7 +23,8 @@ bool is_launcher_variable(std::string_view entry) {
   return entry.starts_with("OMPI_") || entry.starts_with("PMIX_") || entry.starts_with("PMI_");
 }
 
-std::vector<std::string> child_environment(const std::vector<std::pair<std::string, std::string>>& set) {
+std::vector<std::string> child_environment(
+    const std::vector<std::pair<std::string, std::string>>& set) {
   std::vector<std::string> env;
   for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
     const std::string_view entry(*e);
@@ -113,7 +113,8 @@ ProcessResult run_process(const ProcessSpec& spec) {
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) break;
   }
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (got == static_cast<ssize_t>(sizeof codes)) {
     static constexpr const char* stages[] = {"", "chdir to ", "open log ", "exec "};
     const std::string what = codes[0] == 1 ? cwd : codes[0] == 2 ? log : exe;
@@ -130,9 +131,11 @@ ProcessResult run_process(const ProcessSpec& spec) {
   return result;
 }
 
-std::string command_line(const std::filesystem::path& executable, const std::vector<std::string>& arguments) {
+std::string command_line(const std::filesystem::path& executable,
+                         const std::vector<std::string>& arguments) {
   auto quote = [](const std::string& a) {
-    if (!a.empty() && a.find_first_of(" \t\n'\"\\$`*?;&|<>(){}[]#~!") == std::string::npos) return a;
+    if (!a.empty() && a.find_first_of(" \t\n'\"\\$`*?;&|<>(){}[]#~!") == std::string::npos)
+      return a;
     std::string q = "'";
     for (char c : a) {
       if (c == '\'') {
@@ -155,7 +158,8 @@ std::string command_line(const std::filesystem::path& executable, const std::vec
 void write_file_atomically(const std::filesystem::path& file, const std::string& text) {
   const std::filesystem::path tmp = file.string() + ".tmp";
   const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+  if (fd < 0)
+    throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = write(fd, text.data() + done, text.size() - done);
@@ -171,7 +175,9 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
   close(fd);
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " +
+                             ec.message());
 }
 
 std::filesystem::path executable_directory() {

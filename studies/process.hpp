@@ -18,17 +18,17 @@
 namespace sphield::studies {
 
 struct ProcessSpec {
-  std::filesystem::path executable;                          // absolute, or relative to the cwd
-  std::vector<std::string> arguments;                        // argv[1...]
-  std::filesystem::path working_directory;                   // empty: the parent's
-  std::filesystem::path log_file;                            // empty: inherit stdout/stderr
+  std::filesystem::path executable;                              // absolute, or relative to the cwd
+  std::vector<std::string> arguments;                            // argv[1...]
+  std::filesystem::path working_directory;                       // empty: the parent's
+  std::filesystem::path log_file;                                // empty: inherit stdout/stderr
   std::vector<std::pair<std::string, std::string>> environment;  // set in the child
 };
 
 struct ProcessResult {
-  int exit_code = -1;     // exit status, -1 if killed by a signal or not started
-  int signal = 0;         // terminating signal, 0 if it exited
-  bool started = false;   // false: fork or exec failed (then exit_code is 127 and error says why)
+  int exit_code = -1;    // exit status, -1 if killed by a signal or not started
+  int signal = 0;        // terminating signal, 0 if it exited
+  bool started = false;  // false: fork or exec failed (then exit_code is 127 and error says why)
   double wall_seconds = 0;
   std::string error;
   [[nodiscard]] bool ok() const { return started && signal == 0 && exit_code == 0; }

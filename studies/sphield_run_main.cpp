@@ -9,6 +9,9 @@
 // folder this program may clear, a missing binary); 1 I/O (RUN/ or result.json cannot be
 // written); 3 the run decided nothing (a binary failed, the debris had not reached the rear
 // wall) or the report failed.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -22,11 +25,8 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
 #include "studies/ballistic_search.hpp"
 #include "studies/case_runner.hpp"
 #include "studies/executor.hpp"
@@ -113,11 +113,11 @@ void check_run_directory(const fs::path& run) {
   std::error_code ec;
   if (!fs::exists(run, ec)) return;
   if (!fs::is_directory(run, ec)) {
-    throw sphield::geometry::InputError(
+    throw sphield::core::InputError(
         fmt::format("-o '{}': exists and is not a folder", run.string()));
   }
   if (fs::is_empty(run, ec) || fs::is_regular_file(run / "attempts", ec)) return;
-  throw sphield::geometry::InputError(
+  throw sphield::core::InputError(
       fmt::format("-o '{}': a folder that is neither empty nor an earlier sphield-run's (it has no "
                   "'attempts' file); sphield-run clears its RUN/ folder, so give a new one",
                   run.string()));
@@ -163,13 +163,13 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << " (see sphield-run --help)\n";
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << " (see sphield-run --help)\n";
     return exit_input;
   }
 
   // Bad input stops here, before anything is written.
   const fs::path case_path = fs::absolute(case_file).lexically_normal();
-  const sphield::geometry::Case the_case = sphield::geometry::read_case(case_path, overrides);
+  const sphield::core::Case the_case = sphield::core::read_case(case_path, overrides);
   const fs::path run_dir = fs::absolute(output_dir).lexically_normal();
   check_run_directory(run_dir);
 
@@ -195,7 +195,7 @@ int run(int argc, char** argv) {
     config.toolchain = st::Toolchain::locate();
     if (!no_report) report_exe = st::find_toolchain_binary("sphield-report");
   } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     return exit_input;
   }
   std::vector<std::string> report_args = {run_dir.string(), "-o",
@@ -215,7 +215,8 @@ int run(int argc, char** argv) {
   try {
     fs::create_directories(run_dir);
   } catch (const std::exception& e) {
-    std::cerr << "error: cannot create " << run_dir.string() << ": " << sphield::geometry::one_line(e.what()) << "\n";
+    std::cerr << "error: cannot create " << run_dir.string() << ": "
+              << sphield::core::one_line(e.what()) << "\n";
     return exit_io;
   }
   if (!quiet) {
@@ -238,8 +239,8 @@ int run(int argc, char** argv) {
   try {
     st::write_file_atomically(run_dir / "result.json", st::to_json(result).dump(2) + "\n");
   } catch (const std::exception& e) {
-    std::cerr << "error: cannot write " << (run_dir / "result.json").string() << ": " << sphield::geometry::one_line(e.what())
-              << "\n";
+    std::cerr << "error: cannot write " << (run_dir / "result.json").string() << ": "
+              << sphield::core::one_line(e.what()) << "\n";
     return exit_io;
   }
   int status = 0;
@@ -283,11 +284,11 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const sphield::geometry::InputError& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+  } catch (const sphield::core::InputError& e) {
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     return exit_input;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     return exit_io;
   }
 }

@@ -1,6 +1,9 @@
 // sphield-study STUDY.toml -o STUDY/ [--workers N] [--set KEY=VALUE]... [--dry-run]
 // Ballistic limit curves by sweep and bisection over many layout -> solve -> post runs, on
 // local worker processes or, under mpirun, on MPI ranks. See studies/study_driver.hpp.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <numbers>
@@ -9,10 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "studies/case_runner.hpp"
 #include "studies/executor.hpp"
 #include "studies/mpi_executor.hpp"
@@ -27,29 +27,34 @@ namespace {
 
 constexpr double rad_to_deg = 180.0 / std::numbers::pi;
 
-void print_plan(const st::StudyDefinition& study, const st::RunnerConfig& config, int workers, bool toolchain_found,
-                const std::string& toolchain_error) {
-  std::cout << fmt::format("study {} ({}), base case {}\n", study.name, st::to_string(study.mode), study.case_file.string());
+void print_plan(const st::StudyDefinition& study, const st::RunnerConfig& config, int workers,
+                bool toolchain_found, const std::string& toolchain_error) {
+  std::cout << fmt::format("study {} ({}), base case {}\n", study.name, st::to_string(study.mode),
+                           study.case_file.string());
   if (study.has_ble) {
     std::cout << fmt::format("BLE {}: {}\n", st::ble_name(study.ble), st::ble_source(study.ble));
   } else {
     std::cout << "no BLE (grid study without [study.ble])\n";
   }
-  std::cout << fmt::format("{} worker(s), {} thread(s) per case, {} diameter(s) per round, resolution {}\n", workers,
-                           config.threads, study.search.diameters_per_round, st::to_string(study.resolution));
+  std::cout << fmt::format(
+      "{} worker(s), {} thread(s) per case, {} diameter(s) per round, resolution {}\n", workers,
+      config.threads, study.search.diameters_per_round, st::to_string(study.resolution));
   std::cout << "velocity_m_s,angle_deg,ble_diameter_m\n";
   for (double v : study.velocities_m_s) {
     for (double a : study.angles_rad) {
       const double d = study.ble_diameter(v, a);
-      std::cout << fmt::format("{},{},{}\n", v, a * rad_to_deg, study.has_ble ? fmt::format("{}", d) : std::string());
+      std::cout << fmt::format("{},{},{}\n", v, a * rad_to_deg,
+                               study.has_ble ? fmt::format("{}", d) : std::string());
     }
   }
   if (!toolchain_found) std::cout << "toolchain: " << toolchain_error << "\n";
   std::cout << "first round:\n";
   for (const auto& spec : st::first_round(study)) {
     const st::CaseCommands c = st::case_commands(spec, config);
-    std::cout << fmt::format("  cases/{}/\n    {}\n    {}\n    {}\n", spec.id, st::command_line(config.toolchain.layout, c.layout),
-                             st::command_line(config.toolchain.solve, c.solve), st::command_line(config.toolchain.post, c.post));
+    std::cout << fmt::format("  cases/{}/\n    {}\n    {}\n    {}\n", spec.id,
+                             st::command_line(config.toolchain.layout, c.layout),
+                             st::command_line(config.toolchain.solve, c.solve),
+                             st::command_line(config.toolchain.post, c.post));
   }
 }
 
@@ -59,9 +64,10 @@ int main(int argc, char** argv) {
   st::MpiSession mpi(argc, argv);
   const bool coordinator = mpi.rank() == 0;
 
-  CLI::App app{"sphield-study: ballistic limit curves by sweep and bisection over sphield-layout -> "
-               "sphield-solve -> sphield-post runs, on local worker processes or MPI ranks (mpirun). "
-               "A killed study resumes with the same command."};
+  CLI::App app{
+      "sphield-study: ballistic limit curves by sweep and bisection over sphield-layout -> "
+      "sphield-solve -> sphield-post runs, on local worker processes or MPI ranks (mpirun). "
+      "A killed study resumes with the same command."};
   std::string study_file;
   std::string output_dir;
   std::optional<int> workers;
@@ -71,20 +77,27 @@ int main(int argc, char** argv) {
   bool retry_failed = false;
   double progress_interval = 15;
   app.add_option("STUDY", study_file, "study file (TOML)")->required();
-  app.add_option("-o,--output", output_dir, "study directory (created; resumed if it holds this study)")->required();
-  app.add_option("--workers", workers, "local worker processes, and diameters per bisection round unless the "
-                                       "study sets diameters_per_round (default: study.workers, else 1; under "
-                                       "mpirun the number of ranks)")
+  app.add_option("-o,--output", output_dir,
+                 "study directory (created; resumed if it holds this study)")
+      ->required();
+  app.add_option("--workers", workers,
+                 "local worker processes, and diameters per bisection round unless the "
+                 "study sets diameters_per_round (default: study.workers, else 1; under "
+                 "mpirun the number of ranks)")
       ->check(CLI::Range(1, 4096));
-  app.add_option("--threads-per-case", threads_per_case, "solver threads per case (default max(1, cores / workers))")
+  app.add_option("--threads-per-case", threads_per_case,
+                 "solver threads per case (default max(1, cores / workers))")
       ->check(CLI::Range(1, 4096));
-  app.add_option("--set", overrides, "KEY=VALUE override of the study file (TOML path, e.g. "
-                                     "study.bisection.relative_tolerance=0.02); repeatable");
+  app.add_option("--set", overrides,
+                 "KEY=VALUE override of the study file (TOML path, e.g. "
+                 "study.bisection.relative_tolerance=0.02); repeatable");
   app.add_flag("--dry-run", dry_run, "print the plan and the first round's commands, run nothing");
   app.add_flag("--retry-failed", retry_failed, "rerun cases whose stored verdict is 'failed'");
-  app.add_option("--progress-interval", progress_interval, "seconds between progress lines (default 15)")
+  app.add_option("--progress-interval", progress_interval,
+                 "seconds between progress lines (default 15)")
       ->check(CLI::PositiveNumber);
-  app.set_version_flag("--version", fmt::format("sphield-study {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
+  app.set_version_flag("--version",
+                       fmt::format("sphield-study {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -92,26 +105,32 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return coordinator ? app.exit(e) : 0;
   } catch (const CLI::ParseError& e) {
-    if (coordinator) std::cerr << "error: " << sphield::geometry::one_line(e.what()) << " (see --help)\n";
+    if (coordinator)
+      std::cerr << "error: " << sphield::core::one_line(e.what()) << " (see --help)\n";
     return 2;
   }
 
   st::StudyDefinition study;
   try {
     study = st::read_study(study_file, overrides);
-  } catch (const sphield::geometry::InputError& e) {
+  } catch (const sphield::core::InputError& e) {
     // Every rank reads the same file and fails the same way: all return normally.
-    if (coordinator) std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+    if (coordinator) std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     return 2;
   }
-  const int n_workers = workers ? *workers : study.workers ? *study.workers : (mpi.distributed() ? mpi.size() : 1);
+  const int n_workers = workers         ? *workers
+                        : study.workers ? *study.workers
+                                        : (mpi.distributed() ? mpi.size() : 1);
   if (!study.diameters_per_round_given) study.search.diameters_per_round = n_workers;
 
   st::RunnerConfig config;
   config.study_directory = fs::absolute(output_dir).lexically_normal();
   config.case_file = study.case_file;
-  if (study.base_case.layers.size() >= 2) config.rear_wall_front_m = study.base_case.layers.back().front_m;
-  config.after_arrival_s = study.timing == st::TimingRule::transit ? study.after_arrival_s : 0.2 * study.base_case.end_time_s;
+  if (study.base_case.layers.size() >= 2)
+    config.rear_wall_front_m = study.base_case.layers.back().front_m;
+  config.after_arrival_s = study.timing == st::TimingRule::transit
+                               ? study.after_arrival_s
+                               : 0.2 * study.base_case.end_time_s;
   config.threads = st::case_threads(threads_per_case, mpi, n_workers);
   std::string toolchain_error;
   bool toolchain_found = true;
@@ -123,7 +142,9 @@ int main(int argc, char** argv) {
     config.toolchain = {"sphield-layout", "sphield-solve", "sphield-post"};  // names for --dry-run
   }
   if (dry_run) {
-    if (coordinator) print_plan(study, config, mpi.distributed() ? mpi.size() : n_workers, toolchain_found, toolchain_error);
+    if (coordinator)
+      print_plan(study, config, mpi.distributed() ? mpi.size() : n_workers, toolchain_found,
+                 toolchain_error);
     return 0;
   }
   if (!toolchain_found) {
@@ -152,13 +173,13 @@ int main(int argc, char** argv) {
     options.executor_description = executor->describe();
     const st::StudyOutcome outcome = st::run_study(study, *executor, options);
     return outcome.failed > 0 ? 1 : 0;
-  } catch (const sphield::geometry::InputError& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+  } catch (const sphield::core::InputError& e) {
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     if (mpi.distributed()) mpi.abort(2);
     std::fflush(nullptr);
     std::_Exit(2);  // running cases die with their worker threads (PR_SET_PDEATHSIG)
   } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     if (mpi.distributed()) mpi.abort(1);
     std::fflush(nullptr);
     std::_Exit(1);

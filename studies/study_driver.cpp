@@ -1,5 +1,7 @@
 #include "studies/study_driver.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,10 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <fmt/format.h>
-
-#include "geometry/build_info.hpp"
-#include "geometry/input_error.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
 #include "studies/detail/driver_support.hpp"
 #include "studies/overlay.hpp"
 #include "studies/process.hpp"
@@ -35,7 +35,9 @@ std::string failure_mode_default(Verdict v) {
 class Point {
  public:
   Point(const StudyDefinition& study, double velocity_m_s, double angle_rad)
-      : velocity_(velocity_m_s), angle_(angle_rad), ble_(study.ble_diameter(velocity_m_s, angle_rad)) {
+      : velocity_(velocity_m_s),
+        angle_(angle_rad),
+        ble_(study.ble_diameter(velocity_m_s, angle_rad)) {
     if (study.mode == StudyMode::grid) {
       grid_ = study.diameters_m;
     } else {
@@ -64,7 +66,9 @@ class Point {
     grid_runs_.push_back({d, v, failure_mode, 0});
   }
 
-  [[nodiscard]] bool finished() const { return search_ ? search_->finished() : (grid_started_ && grid_pending_.empty()); }
+  [[nodiscard]] bool finished() const {
+    return search_ ? search_->finished() : (grid_started_ && grid_pending_.empty());
+  }
   [[nodiscard]] int remaining_estimate() const {
     if (search_) return search_->estimated_remaining_runs();
     return grid_started_ ? static_cast<int>(grid_pending_.size()) : static_cast<int>(grid_.size());
@@ -81,7 +85,8 @@ class Point {
     o.bracket = bracket_of(runs);
     o.inversions = inversions_of(runs);
     o.rounds = search_ ? search_->rounds() : (grid_started_ ? 1 : 0);
-    o.status = search_ ? std::string(to_string(search_->status())) : std::string(finished() ? "grid" : "running");
+    o.status = search_ ? std::string(to_string(search_->status()))
+                       : std::string(finished() ? "grid" : "running");
     o.run_ids = run_ids;
     return o;
   }
@@ -112,13 +117,17 @@ std::vector<CaseSpec> first_round(const StudyDefinition& study) {
 }
 
 std::string curve_csv(const StudyOutcome& outcome) {
-  std::string out = "velocity_m_s,angle_deg,critical_diameter_m,lower_m,upper_m,runs,ble_diameter_m\n";
-  auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{}", *v) : std::string(); };
+  std::string out =
+      "velocity_m_s,angle_deg,critical_diameter_m,lower_m,upper_m,runs,ble_diameter_m\n";
+  auto opt = [](const std::optional<double>& v) {
+    return v ? fmt::format("{}", *v) : std::string();
+  };
   for (const auto& p : outcome.points) {
-    const std::optional<double> ble = std::isfinite(p.ble_diameter_m) ? std::optional(p.ble_diameter_m) : std::nullopt;
+    const std::optional<double> ble =
+        std::isfinite(p.ble_diameter_m) ? std::optional(p.ble_diameter_m) : std::nullopt;
     out += fmt::format("{},{},{},{},{},{},{}\n", p.velocity_m_s, p.angle_rad * rad_to_deg,
-                       opt(p.bracket.critical_diameter_m()), opt(p.bracket.lower_m), opt(p.bracket.upper_m),
-                       p.run_ids.size(), opt(ble));
+                       opt(p.bracket.critical_diameter_m()), opt(p.bracket.lower_m),
+                       opt(p.bracket.upper_m), p.run_ids.size(), opt(ble));
   }
   return out;
 }
@@ -145,12 +154,15 @@ nlohmann::json ble_validity_json(const StudyDefinition& study) {
   nlohmann::json at_angles = nlohmann::json::array();
   for (double a : study.angles_rad) {
     const auto [ballistic, hyper] = regime_boundaries(study.ble, a);
-    at_angles.push_back({{"angle_deg", a * rad_to_deg}, {"ballistic_max_m_s", ballistic}, {"hypervelocity_min_m_s", hyper}});
+    at_angles.push_back({{"angle_deg", a * rad_to_deg},
+                         {"ballistic_max_m_s", ballistic},
+                         {"hypervelocity_min_m_s", hyper}});
   }
   return {{"velocity_measure", v.velocity_measure},
           {"min_velocity_m_s", v.min_velocity_m_s},
           {"max_angle_deg", v.max_angle_deg},
-          {"angle_cutoff_deg", v.angle_cutoff_deg ? nlohmann::json(*v.angle_cutoff_deg) : nlohmann::json()},
+          {"angle_cutoff_deg",
+           v.angle_cutoff_deg ? nlohmann::json(*v.angle_cutoff_deg) : nlohmann::json()},
           {"ballistic_max_m_s", v.ballistic_max_m_s},
           {"hypervelocity_min_m_s", v.hypervelocity_min_m_s},
           {"boundaries", v.boundaries},
@@ -160,11 +172,12 @@ nlohmann::json ble_validity_json(const StudyDefinition& study) {
 
 }  // namespace
 
-nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outcome, const DriverOptions& options) {
+nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outcome,
+                          const DriverOptions& options) {
   nlohmann::json j;
   j["name"] = study.name;
-  j["sphield_version"] = geometry::sphield_version();
-  j["git_revision"] = geometry::git_revision();
+  j["sphield_version"] = core::sphield_version();
+  j["git_revision"] = core::git_revision();
   j["study_file"] = study.source.string();
   j["case_file"] = study.case_file.string();
   j["mode"] = to_string(study.mode);
@@ -179,18 +192,21 @@ nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outc
   j["executor"] = options.executor_description;
   if (study.mode == StudyMode::bisection) {
     const SearchSettings& s = study.search;
-    j["search"] = {{"relative_tolerance", s.relative_tolerance},
-                   {"lower_factor", s.lower_factor},
-                   {"upper_factor", s.upper_factor},
-                   {"widening_factor", s.widening_factor},
-                   {"max_runs", s.max_runs},
-                   {"diameters_per_round", s.diameters_per_round},
-                   {"min_diameter_m", s.min_diameter_m},
-                   {"max_diameter_m", std::isfinite(s.max_diameter_m) ? nlohmann::json(s.max_diameter_m) : nlohmann::json()},
-                   {"converged_when", "(upper - lower) <= relative_tolerance * sqrt(lower * upper)"}};
+    j["search"] = {
+        {"relative_tolerance", s.relative_tolerance},
+        {"lower_factor", s.lower_factor},
+        {"upper_factor", s.upper_factor},
+        {"widening_factor", s.widening_factor},
+        {"max_runs", s.max_runs},
+        {"diameters_per_round", s.diameters_per_round},
+        {"min_diameter_m", s.min_diameter_m},
+        {"max_diameter_m",
+         std::isfinite(s.max_diameter_m) ? nlohmann::json(s.max_diameter_m) : nlohmann::json()},
+        {"converged_when", "(upper - lower) <= relative_tolerance * sqrt(lower * upper)"}};
   }
   j["critical_diameter_rule"] =
-      "geometric mid of the final bracket, sqrt(lower * upper); lower = largest diameter that held below "
+      "geometric mid of the final bracket, sqrt(lower * upper); lower = largest diameter that held "
+      "below "
       "upper = smallest diameter that perforated (failure = perforation or detached spall)";
   j["ble"] = {{"model", study.has_ble ? nlohmann::json(ble_name(study.ble)) : nlohmann::json()},
               {"source", study.has_ble ? nlohmann::json(ble_source(study.ble)) : nlohmann::json()},
@@ -210,25 +226,30 @@ nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outc
   for (const auto& p : outcome.points) {
     nlohmann::json inv = nlohmann::json::array();
     for (const auto& i : p.inversions) {
-      inv.push_back({{"perforated_diameter_m", i.perforated_diameter_m}, {"not_perforated_diameter_m", i.not_perforated_diameter_m}});
+      inv.push_back({{"perforated_diameter_m", i.perforated_diameter_m},
+                     {"not_perforated_diameter_m", i.not_perforated_diameter_m}});
     }
     any_inversion = any_inversion || !p.inversions.empty();
-    auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
-    points.push_back({{"velocity_m_s", p.velocity_m_s},
-                      {"angle_deg", p.angle_rad * rad_to_deg},
-                      {"ble_diameter_m", study.has_ble ? nlohmann::json(p.ble_diameter_m) : nlohmann::json()},
-                      {"ble_regime", study.has_ble ? nlohmann::json(std::string(to_string(regime(study.ble, p.velocity_m_s, p.angle_rad))))
-                                                   : nlohmann::json()},
-                      {"status", p.status},
-                      {"critical_diameter_m", opt(p.bracket.critical_diameter_m())},
-                      {"lower_m", opt(p.bracket.lower_m)},
-                      {"upper_m", opt(p.bracket.upper_m)},
-                      {"relative_width", opt(p.bracket.relative_width())},
-                      {"rounds", p.rounds},
-                      {"runs", p.run_ids.size()},
-                      {"non_monotonic", !p.inversions.empty()},
-                      {"inversions", inv},
-                      {"run_ids", p.run_ids}});
+    auto opt = [](const std::optional<double>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json();
+    };
+    points.push_back(
+        {{"velocity_m_s", p.velocity_m_s},
+         {"angle_deg", p.angle_rad * rad_to_deg},
+         {"ble_diameter_m", study.has_ble ? nlohmann::json(p.ble_diameter_m) : nlohmann::json()},
+         {"ble_regime", study.has_ble ? nlohmann::json(std::string(to_string(
+                                            regime(study.ble, p.velocity_m_s, p.angle_rad))))
+                                      : nlohmann::json()},
+         {"status", p.status},
+         {"critical_diameter_m", opt(p.bracket.critical_diameter_m())},
+         {"lower_m", opt(p.bracket.lower_m)},
+         {"upper_m", opt(p.bracket.upper_m)},
+         {"relative_width", opt(p.bracket.relative_width())},
+         {"rounds", p.rounds},
+         {"runs", p.run_ids.size()},
+         {"non_monotonic", !p.inversions.empty()},
+         {"inversions", inv},
+         {"run_ids", p.run_ids}});
   }
   j["points"] = points;
   j["non_monotonic"] = any_inversion;
@@ -245,7 +266,8 @@ nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outc
                  {"wall_seconds", outcome.wall_seconds}};
   if (study.overlay) {
     std::vector<CurvePoint> curve;
-    for (const auto& p : outcome.points) curve.push_back({p.velocity_m_s, p.angle_rad, p.bracket.critical_diameter_m()});
+    for (const auto& p : outcome.points)
+      curve.push_back({p.velocity_m_s, p.angle_rad, p.bracket.critical_diameter_m()});
     std::vector<SkippedShot> skipped;
     const std::vector<TestShot> shots = read_test_shots(study.overlay->csv, &skipped);
     j["overlay"] = overlay_json(study, shots, skipped, outcome.runs, curve);
@@ -253,7 +275,8 @@ nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outc
   return j;
 }
 
-StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const DriverOptions& options) {
+StudyOutcome run_study(const StudyDefinition& study, Executor& executor,
+                       const DriverOptions& options) {
   const auto start = Clock::now();
   const fs::path out = options.output_directory;
   fs::create_directories(out / "cases");
@@ -264,7 +287,7 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
   const std::string definition = study.case_definition();
   if (fs::exists(definition_file)) {
     if (detail::read_text(definition_file) != definition) {
-      throw geometry::InputError(geometry::input_error_text(
+      throw core::InputError(core::input_error_text(
           definition_file.string(), 0, "", "",
           "this directory holds runs of another case definition (base case, case_set or resolution "
           "changed); use a new output directory"));
@@ -282,7 +305,7 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
         std::replace(text.begin(), text.end(), '\n', ';');
         return text;
       };
-      throw geometry::InputError(geometry::input_error_text(
+      throw core::InputError(core::input_error_text(
           sweep_file.string(), 0, "", "",
           "this directory holds another study's sweep (" + one_line(recorded) + ", now " +
               one_line(sweep) + "); its curve would be replaced: use a new output directory"));
@@ -306,7 +329,8 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
   int session_cases = 0;
 
   auto accept = [&](std::size_t pi, double d, const CaseResult& r) {
-    points[pi].record(d, r.verdict, r.failure_mode.empty() ? failure_mode_default(r.verdict) : r.failure_mode);
+    points[pi].record(d, r.verdict,
+                      r.failure_mode.empty() ? failure_mode_default(r.verdict) : r.failure_mode);
     outcome.runs.push_back(r);
     if (r.verdict == Verdict::failed) ++outcome.failed;
   };
@@ -325,7 +349,8 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
           submitted = true;
           continue;
         }
-        if (std::find(p.run_ids.begin(), p.run_ids.end(), id) == p.run_ids.end()) p.run_ids.push_back(id);
+        if (std::find(p.run_ids.begin(), p.run_ids.end(), id) == p.run_ids.end())
+          p.run_ids.push_back(id);
         std::optional<CaseResult> stored = load_result(out, id);
         if (stored && !(options.retry_failed && stored->verdict == Verdict::failed)) {
           ++outcome.kept;
@@ -333,7 +358,13 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
           continue;
         }
         pending[id] = {pi, d};
-        executor.submit({id, d, p.velocity(), p.angle(), study.case_overrides_for(d, p.velocity(), p.angle()), {}, 0});
+        executor.submit({id,
+                         d,
+                         p.velocity(),
+                         p.angle(),
+                         study.case_overrides_for(d, p.velocity(), p.angle()),
+                         {},
+                         0});
         submitted = true;
       }
       if (submitted) return;
@@ -360,18 +391,21 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
     remaining = std::max(remaining, executor.running() + executor.queued());
     const double mean = session_cases > 0 ? session_case_seconds / session_cases : NAN;
     const double eta = mean * remaining / std::max(1, executor.slots());
-    *options.log << fmt::format("study {}: {} done ({} kept, {} failed), {} running, {} queued; points {}/{} finished; ETA ~{}\n",
-                                study.name, outcome.runs.size(), outcome.kept, outcome.failed, executor.running(),
-                                executor.queued(), finished_points(), points.size(),
-                                pending.empty() ? std::string("0s") : detail::duration_text(eta))
+    *options.log << fmt::format(
+                        "study {}: {} done ({} kept, {} failed), {} running, {} queued; points "
+                        "{}/{} finished; ETA ~{}\n",
+                        study.name, outcome.runs.size(), outcome.kept, outcome.failed,
+                        executor.running(), executor.queued(), finished_points(), points.size(),
+                        pending.empty() ? std::string("0s") : detail::duration_text(eta))
                  << std::flush;
   };
 
   if (options.log != nullptr) {
-    *options.log << fmt::format("study {}: {} point(s) ({} velocities x {} angles), mode {}, {}, {} diameter(s) per round, output {}\n",
-                                study.name, points.size(), study.velocities_m_s.size(), study.angles_rad.size(),
-                                to_string(study.mode), executor.describe(), study.search.diameters_per_round,
-                                out.string());
+    *options.log << fmt::format(
+        "study {}: {} point(s) ({} velocities x {} angles), mode {}, {}, {} diameter(s) per round, "
+        "output {}\n",
+        study.name, points.size(), study.velocities_m_s.size(), study.angles_rad.size(),
+        to_string(study.mode), executor.describe(), study.search.diameters_per_round, out.string());
   }
   for (std::size_t i = 0; i < points.size(); ++i) advance(i);
   write_outputs();
@@ -381,7 +415,8 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
     const std::vector<CaseResult> results = executor.collect(std::chrono::milliseconds(500));
     for (const CaseResult& r : results) {
       const auto it = pending.find(r.id);
-      if (it == pending.end()) throw std::logic_error("study: result for a case that was not submitted: " + r.id);
+      if (it == pending.end())
+        throw std::logic_error("study: result for a case that was not submitted: " + r.id);
       const Pending pd = it->second;
       pending.erase(it);
       store_result(out, r);
@@ -389,26 +424,29 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const D
       ++session_cases;
       session_case_seconds += r.wall_seconds;
       if (options.log != nullptr) {
-        *options.log << fmt::format("  {} {}{}{} ({:.1f} s{})\n", r.id, to_string(r.verdict),
-                                    r.failure_mode.empty() || r.verdict == Verdict::failed ? "" : " / " + r.failure_mode,
-                                    r.message.empty() ? "" : ": " + r.message, r.wall_seconds,
-                                    r.attempts > 1 ? fmt::format(", attempt {}", r.attempts) : "");
+        *options.log << fmt::format(
+            "  {} {}{}{} ({:.1f} s{})\n", r.id, to_string(r.verdict),
+            r.failure_mode.empty() || r.verdict == Verdict::failed ? "" : " / " + r.failure_mode,
+            r.message.empty() ? "" : ": " + r.message, r.wall_seconds,
+            r.attempts > 1 ? fmt::format(", attempt {}", r.attempts) : "");
       }
       accept(pd.point, pd.diameter, r);
       advance(pd.point);
     }
     if (!results.empty()) write_outputs();
     const auto now = Clock::now();
-    if (!results.empty() || std::chrono::duration<double>(now - last_progress).count() >= options.progress_interval_s) {
+    if (!results.empty() ||
+        std::chrono::duration<double>(now - last_progress).count() >= options.progress_interval_s) {
       progress();
       last_progress = now;
     }
   }
   write_outputs();
   if (options.log != nullptr) {
-    *options.log << fmt::format("study {}: finished, {} runs ({} kept, {} run now, {} failed) in {}; curve in {}\n",
-                                study.name, outcome.runs.size(), outcome.kept, outcome.ran, outcome.failed,
-                                detail::duration_text(outcome.wall_seconds), (out / "curve.csv").string());
+    *options.log << fmt::format(
+        "study {}: finished, {} runs ({} kept, {} run now, {} failed) in {}; curve in {}\n",
+        study.name, outcome.runs.size(), outcome.kept, outcome.ran, outcome.failed,
+        detail::duration_text(outcome.wall_seconds), (out / "curve.csv").string());
   }
   return outcome;
 }

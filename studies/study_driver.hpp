@@ -6,9 +6,9 @@
 //   STUDY/study.toml            the study as read (after --set)
 //   STUDY/case-definition.txt   what decides a case besides (v, θ, d); a resumed study must match
 //   STUDY/cases/<id>/           one directory per case (see case_runner.hpp)
-//   STUDY/curve.csv             velocity_m_s,angle_deg,critical_diameter_m,lower_m,upper_m,runs,ble_diameter_m
+//   STUDY/curve.csv velocity_m_s,angle_deg,critical_diameter_m,lower_m,upper_m,runs,ble_diameter_m
 //   STUDY/study.json            every point (status, bracket, inversions, rounds) and every run;
-//                               sphield_version, git_revision (geometry/build_info.hpp); ble
+//                               sphield_version, git_revision (core/build_info.hpp); ble
 //                               {model, source, projectile_density_kg_m3, shield {...},
 //                               parameters {NAME: {value, unit, description}} (SI, every input
 //                               of the BLE that gave the starting brackets), validity
@@ -22,11 +22,10 @@
 // curve.csv holds no timings, so two runs of the same study give identical files.
 #include <filesystem>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "studies/ballistic_search.hpp"
 #include "studies/case_runner.hpp"
@@ -48,7 +47,7 @@ struct PointOutcome {
   double velocity_m_s = 0;
   double angle_rad = 0;
   double ble_diameter_m = 0;
-  std::string status;                // SearchStatus name, or "grid"
+  std::string status;  // SearchStatus name, or "grid"
   Bracket bracket;
   std::vector<Inversion> inversions;
   int rounds = 0;
@@ -57,16 +56,17 @@ struct PointOutcome {
 
 struct StudyOutcome {
   std::vector<PointOutcome> points;
-  std::vector<CaseResult> runs;      // every run of the study, kept or run now
-  int kept = 0;                      // taken from an earlier, interrupted study
-  int ran = 0;                       // run by this invocation
-  int failed = 0;                    // runs whose verdict is "failed"
+  std::vector<CaseResult> runs;  // every run of the study, kept or run now
+  int kept = 0;                  // taken from an earlier, interrupted study
+  int ran = 0;                   // run by this invocation
+  int failed = 0;                // runs whose verdict is "failed"
   double wall_seconds = 0;
 };
 
-/// Runs (or resumes) the study. Throws geometry::InputError if output_directory holds a study
+/// Runs (or resumes) the study. Throws core::InputError if output_directory holds a study
 /// with a different case definition, std::runtime_error on I/O errors.
-StudyOutcome run_study(const StudyDefinition& study, Executor& executor, const DriverOptions& options);
+StudyOutcome run_study(const StudyDefinition& study, Executor& executor,
+                       const DriverOptions& options);
 
 /// curve.csv's text (header + one row per point; empty fields where no bracket closed).
 [[nodiscard]] std::string curve_csv(const StudyOutcome& outcome);

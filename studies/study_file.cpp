@@ -1,5 +1,8 @@
 #include "studies/study_file.hpp"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,20 +11,17 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <fmt/format.h>
-#include <toml++/toml.h>
-
-#include "geometry/input_error.hpp"
-#include "geometry/layout.hpp"
-#include "geometry/toml_reader.hpp"
-#include "geometry/units.hpp"
+#include "core/input_error.hpp"
+#include "core/material_density.hpp"
+#include "core/toml_reader.hpp"
+#include "core/units.hpp"
 #include "studies/case_runner.hpp"
 
 namespace sphield::studies {
 namespace fs = std::filesystem;
-using geometry::InputError;
-using geometry::QuantityKind;
-using geometry::TableReader;
+using core::InputError;
+using core::QuantityKind;
+using core::TableReader;
 
 std::string to_string(StudyMode mode) { return mode == StudyMode::grid ? "grid" : "bisection"; }
 std::string to_string(ResolutionRule rule) {
@@ -31,12 +31,13 @@ std::string to_string(ResolutionRule rule) {
 namespace {
 
 /// One element of a quantity list; errors name the list key and the element.
-double list_element(TableReader& r, const std::string& key, const toml::node& element, std::size_t index,
-                    QuantityKind kind) {
+double list_element(TableReader& r, const std::string& key, const toml::node& element,
+                    std::size_t index, QuantityKind kind) {
   const auto* text = element.as_string();
-  if (text == nullptr) r.fail(key, fmt::format("element {} is not a quantity string such as \"2 km/s\"", index + 1));
+  if (text == nullptr)
+    r.fail(key, fmt::format("element {} is not a quantity string such as \"2 km/s\"", index + 1));
   try {
-    return geometry::parse_quantity(text->get(), kind);
+    return core::parse_quantity(text->get(), kind);
   } catch (const std::invalid_argument& e) {
     r.fail(key, fmt::format("element {} '{}': {}", index + 1, text->get(), e.what()));
   }
@@ -44,7 +45,8 @@ double list_element(TableReader& r, const std::string& key, const toml::node& el
 
 /// A list of quantities ["2 km/s", ...] (or, with allow_range, {from, to, count}).
 std::vector<double> quantity_list(TableReader& r, const toml::table& table, const std::string& key,
-                                  QuantityKind kind, bool allow_range, std::optional<std::vector<double>> fallback) {
+                                  QuantityKind kind, bool allow_range,
+                                  std::optional<std::vector<double>> fallback) {
   r.allow(key);
   const toml::node* node = table.get(key);
   if (node == nullptr) {
@@ -54,7 +56,8 @@ std::vector<double> quantity_list(TableReader& r, const toml::table& table, cons
   std::vector<double> values;
   if (const auto* array = node->as_array()) {
     if (array->empty()) r.fail(key, "needs at least one value");
-    for (std::size_t i = 0; i < array->size(); ++i) values.push_back(list_element(r, key, *array->get(i), i, kind));
+    for (std::size_t i = 0; i < array->size(); ++i)
+      values.push_back(list_element(r, key, *array->get(i), i, kind));
   } else if (const auto* range = node->as_table(); range != nullptr && allow_range) {
     TableReader rr(*range, r.file(), r.path_of(key));
     const double from = rr.quantity("from", kind);
@@ -64,7 +67,9 @@ std::vector<double> quantity_list(TableReader& r, const toml::table& table, cons
     if (count < 1 || count > 10000) rr.fail("count", "must be in [1, 10000]");
     if (count == 1 && to != from) rr.fail("count", "count = 1 needs from == to");
     for (long long i = 0; i < count; ++i) {
-      values.push_back(count == 1 ? from : from + (to - from) * static_cast<double>(i) / static_cast<double>(count - 1));
+      values.push_back(count == 1 ? from
+                                  : from + (to - from) * static_cast<double>(i) /
+                                               static_cast<double>(count - 1));
     }
   } else {
     r.fail(key, allow_range ? "expected a list of quantities or a range { from, to, count }"
@@ -77,17 +82,20 @@ std::vector<double> quantity_list(TableReader& r, const toml::table& table, cons
   return values;
 }
 
-std::vector<std::string> string_list(TableReader& r, const toml::table& table, const std::string& key) {
+std::vector<std::string> string_list(TableReader& r, const toml::table& table,
+                                     const std::string& key) {
   r.allow(key);
   const toml::node* node = table.get(key);
   if (node == nullptr) return {};
   const auto* array = node->as_array();
-  if (array == nullptr) r.fail(key, "expected a list of strings such as [\"case.end_time=\\\"20 us\\\"\"]");
+  if (array == nullptr)
+    r.fail(key, "expected a list of strings such as [\"case.end_time=\\\"20 us\\\"\"]");
   std::vector<std::string> out;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto* s = array->get(i)->as_string();
     if (s == nullptr) r.fail(key, fmt::format("element {} is not a string", i + 1));
-    if (s->get().find('=') == std::string::npos) r.fail(key, fmt::format("element {} is not KEY=VALUE", i + 1));
+    if (s->get().find('=') == std::string::npos)
+      r.fail(key, fmt::format("element {} is not KEY=VALUE", i + 1));
     out.push_back(s->get());
   }
   return out;
@@ -140,7 +148,8 @@ std::vector<std::string> StudyDefinition::case_overrides_for(double diameter_m, 
     o.push_back(fmt::format("case.spacing=\"{} m\"", diameter_m / particles_across_projectile));
   }
   if (timing == TimingRule::transit) {
-    o.push_back(fmt::format("case.end_time=\"{:.6g} us\"", end_time_s(velocity_m_s, angle_rad) * 1e6));
+    o.push_back(
+        fmt::format("case.end_time=\"{:.6g} us\"", end_time_s(velocity_m_s, angle_rad) * 1e6));
   }
   o.insert(o.end(), case_overrides.begin(), case_overrides.end());
   return o;
@@ -152,7 +161,8 @@ double StudyDefinition::end_time_s(double velocity_m_s, double angle_rad) const 
 
 std::string StudyDefinition::case_definition() const {
   std::string text = "case_file = " + case_file.string() + "\n";
-  text += "resolution = " + to_string(resolution) + " " + std::to_string(particles_across_projectile) + "\n";
+  text += "resolution = " + to_string(resolution) + " " +
+          std::to_string(particles_across_projectile) + "\n";
   if (timing == TimingRule::transit) {
     text += fmt::format("timing = transit {} {}\n", transit_factor, after_arrival_s);
   }
@@ -177,18 +187,19 @@ std::string StudyDefinition::sweep_definition() const {
 }
 
 StudyDefinition read_study(const fs::path& file, const std::vector<std::string>& overrides) {
-  toml::table root = geometry::parse_toml_file(file);
+  toml::table root = core::parse_toml_file(file);
   // An override into an optional section the file leaves out (--set study.timing.rule=transit)
   // needs the section: add it empty, as the case reader does.
   for (const auto& o : overrides) {
     for (const char* section : {"bisection", "resolution", "timing", "overlay"}) {
       const std::string prefix = std::string("study.") + section + ".";
-      if (o.starts_with(prefix) && root["study"].is_table() && !root["study"].as_table()->contains(section)) {
+      if (o.starts_with(prefix) && root["study"].is_table() &&
+          !root["study"].as_table()->contains(section)) {
         root["study"].as_table()->insert(section, toml::table{});
       }
     }
   }
-  for (const auto& o : overrides) geometry::apply_override(root, o, file);
+  for (const auto& o : overrides) core::apply_override(root, o, file);
 
   StudyDefinition s;
   s.source = file;
@@ -202,17 +213,22 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
 
   TableReader r(study, file, "study");
   s.name = r.string("name");
-  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) r.fail("name", "must be a non-empty name without '/'");
+  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos)
+    r.fail("name", "must be a non-empty name without '/'");
   const std::string case_path = r.string("case");
   s.case_file = (fs::absolute(file).parent_path() / case_path).lexically_normal();
-  s.mode = r.choice("mode", {"bisection", "grid"}, "bisection") == "grid" ? StudyMode::grid : StudyMode::bisection;
-  s.velocities_m_s = quantity_list(r, study, "velocities", QuantityKind::velocity, true, std::nullopt);
+  s.mode = r.choice("mode", {"bisection", "grid"}, "bisection") == "grid" ? StudyMode::grid
+                                                                          : StudyMode::bisection;
+  s.velocities_m_s =
+      quantity_list(r, study, "velocities", QuantityKind::velocity, true, std::nullopt);
   for (double v : s.velocities_m_s) {
     if (!(v > 0)) r.fail("velocities", "every velocity must be > 0");
   }
-  s.angles_rad = quantity_list(r, study, "angles", QuantityKind::angle, false, std::vector<double>{0.0});
+  s.angles_rad =
+      quantity_list(r, study, "angles", QuantityKind::angle, false, std::vector<double>{0.0});
   for (double a : s.angles_rad) {
-    if (!(a >= 0 && a < std::numbers::pi / 2)) r.fail("angles", "every angle must be in [0 deg, 90 deg)");
+    if (!(a >= 0 && a < std::numbers::pi / 2))
+      r.fail("angles", "every angle must be in [0 deg, 90 deg)");
   }
   if (s.mode == StudyMode::grid) {
     s.diameters_m = quantity_list(r, study, "diameters", QuantityKind::length, false, std::nullopt);
@@ -298,14 +314,16 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
 
   // The base case, with case_set.
   try {
-    s.base_case = geometry::read_case(s.case_file, s.case_overrides);
+    s.base_case = core::read_case(s.case_file, s.case_overrides);
   } catch (const InputError& e) {
     r.fail("case", std::string("base case: ") + e.what());
   }
   if (s.base_case.layers.empty()) r.fail("case", "the base case has no layers");
   s.transit_length_m = s.base_case.projectile.standoff_m + s.base_case.layers.back().rear_m();
-  if (min_d) s.search.min_diameter_m = *min_d;
-  else if (s.resolution == ResolutionRule::fixed) s.search.min_diameter_m = 4.0 * s.base_case.spacing_m;
+  if (min_d)
+    s.search.min_diameter_m = *min_d;
+  else if (s.resolution == ResolutionRule::fixed)
+    s.search.min_diameter_m = 4.0 * s.base_case.spacing_m;
   if (max_d) s.search.max_diameter_m = *max_d;
 
   // [study.ble] (required for bisection; optional for a grid, which then has no BLE column)
@@ -314,16 +332,17 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
     const auto& layers = s.base_case.layers;
     try {
       const fs::path& mats = s.base_case.materials_dir;
-      s.projectile_density_kg_m3 = geometry::material_density(mats, s.base_case.projectile.material);
+      s.projectile_density_kg_m3 = core::material_density(mats, s.base_case.projectile.material);
       s.shield.projectile_density_kg_m3 = s.projectile_density_kg_m3;
       if (layers.size() >= 2) {
         s.shield.bumper_thickness_m = layers.front().thickness_m;
-        s.shield.bumper_density_kg_m3 = geometry::material_density(mats, layers.front().material);
+        s.shield.bumper_density_kg_m3 = core::material_density(mats, layers.front().material);
         s.shield.standoff_m = layers.back().front_m - layers.front().rear_m();
         s.shield.rear_wall_thickness_m = layers.back().thickness_m;
-        s.shield.rear_wall_density_kg_m3 = geometry::material_density(mats, layers.back().material);
+        s.shield.rear_wall_density_kg_m3 = core::material_density(mats, layers.back().material);
         for (std::size_t i = 1; i + 1 < layers.size(); ++i) {
-          s.shield.intermediate_areal_density_kg_m2 += layers[i].thickness_m * geometry::material_density(mats, layers[i].material);
+          s.shield.intermediate_areal_density_kg_m2 +=
+              layers[i].thickness_m * core::material_density(mats, layers[i].material);
         }
       }
     } catch (const InputError& e) {
@@ -341,7 +360,7 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
     const fs::path& mats = s.base_case.materials_dir;
     auto density_of = [&](const std::string& key, const std::string& material) {
       try {
-        return geometry::material_density(mats, material);
+        return core::material_density(mats, material);
       } catch (const InputError& e) {
         br.fail(key, std::string("not given, and the base case's material has none: ") + e.what());
       }
@@ -355,7 +374,8 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
     std::optional<double> given_ad;
     br.allow("areal_density");
     if (br.has("areal_density")) {
-      if (model != "stuffed_whipple") br.fail("areal_density", "only with model = \"stuffed_whipple\"");
+      if (model != "stuffed_whipple")
+        br.fail("areal_density", "only with model = \"stuffed_whipple\"");
       given_ad = areal_density(br, *ble_table, "areal_density");
     }
     double k_h = 0.6;
@@ -370,29 +390,36 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
 
     const bool needs_layers = !(given_tb && given_rho_b && given_s && given_tw);
     if (layers.size() < 2 && needs_layers) {
-      br.fail("model", "the base case has one layer; a BLE needs a bumper and a rear wall (or give "
-                       "bumper_thickness, bumper_density, standoff and rear_wall_thickness)");
+      br.fail("model",
+              "the base case has one layer; a BLE needs a bumper and a rear wall (or give "
+              "bumper_thickness, bumper_density, standoff and rear_wall_thickness)");
     }
     if (model == "whipple" && layers.size() != 2 && needs_layers) {
-      br.fail("model", fmt::format("the base case has {} layers; whipple takes a bumper and a rear wall "
-                                   "(use stuffed_whipple or triple_wall, or give the shield's values here)",
-                                   layers.size()));
+      br.fail("model",
+              fmt::format("the base case has {} layers; whipple takes a bumper and a rear wall "
+                          "(use stuffed_whipple or triple_wall, or give the shield's values here)",
+                          layers.size()));
     }
-    s.projectile_density_kg_m3 = given_rho_p ? *given_rho_p : density_of("projectile_density", s.base_case.projectile.material);
+    s.projectile_density_kg_m3 =
+        given_rho_p ? *given_rho_p
+                    : density_of("projectile_density", s.base_case.projectile.material);
 
     // Front layers: all but the last.
     double front_thickness = 0, front_mass = 0, intermediate_mass = 0;
     for (std::size_t i = 0; i + 1 < layers.size(); ++i) {
-      const double rho = density_of(i == 0 ? "bumper_density" : "areal_density", layers[i].material);
+      const double rho =
+          density_of(i == 0 ? "bumper_density" : "areal_density", layers[i].material);
       front_thickness += layers[i].thickness_m;
       front_mass += layers[i].thickness_m * rho;
       if (i > 0) intermediate_mass += layers[i].thickness_m * rho;
     }
     const double layer_standoff = layers.size() >= 2 ? last.front_m - first.rear_m() : 0.0;
     const double tw = given_tw ? *given_tw : last.thickness_m;
-    const double rho_w = given_rho_w ? *given_rho_w : density_of("rear_wall_density", last.material);
+    const double rho_w =
+        given_rho_w ? *given_rho_w : density_of("rear_wall_density", last.material);
     const double standoff = given_s ? *given_s : layer_standoff;
-    const double rho_first = layers.size() >= 2 ? density_of("bumper_density", first.material) : 0.0;
+    const double rho_first =
+        layers.size() >= 2 ? density_of("bumper_density", first.material) : 0.0;
 
     ShieldSummary& sh = s.shield;
     sh.rear_wall_thickness_m = tw;
@@ -424,14 +451,17 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
     } else {
       TripleWallShield t;
       t.bumper_thickness_m = given_tb ? *given_tb : front_thickness;
-      t.bumper_density_kg_m3 = given_rho_b ? *given_rho_b : (front_thickness > 0 ? front_mass / front_thickness : 0.0);
+      t.bumper_density_kg_m3 =
+          given_rho_b ? *given_rho_b : (front_thickness > 0 ? front_mass / front_thickness : 0.0);
       t.standoff_m = standoff;
       t.rear_wall_thickness_m = tw;
       t.rear_wall_density_kg_m3 = rho_w;
       t.rear_wall_yield_pa = yield;
       s.ble = t;
     }
-    if (!(standoff > 0)) br.fail("model", "the shield's standoff (first layer's rear face to the rear wall) must be > 0");
+    if (!(standoff > 0))
+      br.fail("model",
+              "the shield's standoff (first layer's rear face to the rear wall) must be > 0");
     // Every (v, θ) must have a BLE estimate.
     for (double v : s.velocities_m_s) {
       for (double a : s.angles_rad) {
@@ -446,7 +476,8 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
 
   // [study.overlay]
   if (const toml::table* ov = r.table("overlay")) {
-    if (s.base_case.layers.size() < 2) r.fail("overlay", "needs a base case with a bumper and a rear wall");
+    if (s.base_case.layers.size() < 2)
+      r.fail("overlay", "needs a base case with a bumper and a rear wall");
     TableReader orr(*ov, file, "study.overlay");
     OverlaySettings o;
     o.csv = (fs::absolute(file).parent_path() / orr.string("csv")).lexically_normal();
@@ -463,7 +494,8 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
     o.areal_density_tolerance = fraction("areal_density_tolerance", o.areal_density_tolerance);
     o.velocity_tolerance = fraction("velocity_tolerance", o.velocity_tolerance);
     o.diameter_tolerance = fraction("diameter_tolerance", o.diameter_tolerance);
-    o.angle_tolerance_rad = orr.quantity("angle_tolerance", QuantityKind::angle, o.angle_tolerance_rad);
+    o.angle_tolerance_rad =
+        orr.quantity("angle_tolerance", QuantityKind::angle, o.angle_tolerance_rad);
     orr.require_non_negative("angle_tolerance", o.angle_tolerance_rad);
     orr.finish();
     s.overlay = o;
@@ -476,11 +508,14 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
   // Every (v, θ) must make a valid case (e.g. axisymmetric runs take normal impact only).
   for (double v : s.velocities_m_s) {
     for (double a : s.angles_rad) {
-      const double d = s.mode == StudyMode::grid ? s.diameters_m.front() : round_diameter(s.ble_diameter(v, a));
+      const double d =
+          s.mode == StudyMode::grid ? s.diameters_m.front() : round_diameter(s.ble_diameter(v, a));
       try {
-        (void)geometry::read_case(s.case_file, s.case_overrides_for(d, v, a));
+        (void)core::read_case(s.case_file, s.case_overrides_for(d, v, a));
       } catch (const InputError& e) {
-        r.fail(a != 0.0 ? "angles" : "velocities", fmt::format("the case at {} m/s, {} deg: {}", v, a * 180.0 / std::numbers::pi, e.what()));
+        r.fail(a != 0.0 ? "angles" : "velocities",
+               fmt::format("the case at {} m/s, {} deg: {}", v, a * 180.0 / std::numbers::pi,
+                           e.what()));
       }
     }
   }

@@ -1,6 +1,6 @@
 #pragma once
 // Study files: a base case and a sweep, read strictly (unknown keys are errors naming the file,
-// the line, the key and the value) by geometry::TableReader. Schema (SI after reading):
+// the line, the key and the value) by core::TableReader. Schema (SI after reading):
 //
 //   [study]
 //   name = "whipple-c93"
@@ -58,7 +58,7 @@
 #include <string>
 #include <vector>
 
-#include "geometry/case.hpp"
+#include "core/case.hpp"
 #include "studies/ballistic_search.hpp"
 #include "studies/ble.hpp"
 
@@ -83,7 +83,7 @@ struct ShieldSummary {
 };
 
 struct OverlaySettings {
-  std::filesystem::path csv;                  // absolute or relative to the cwd (resolved)
+  std::filesystem::path csv;  // absolute or relative to the cwd (resolved)
   double thickness_tolerance = 0.15;
   double density_tolerance = 0.05;
   double standoff_tolerance = 0.25;
@@ -94,30 +94,30 @@ struct OverlaySettings {
 };
 
 struct StudyDefinition {
-  std::filesystem::path source;          // the study file
+  std::filesystem::path source;  // the study file
   std::string name;
-  std::filesystem::path case_file;       // absolute, normalised
-  geometry::Case base_case;              // read with case_set applied
+  std::filesystem::path case_file;  // absolute, normalised
+  core::Case base_case;             // read with case_set applied
   StudyMode mode = StudyMode::bisection;
   std::vector<double> velocities_m_s;
   std::vector<double> angles_rad;
-  std::vector<double> diameters_m;       // grid
-  SearchSettings search;                 // diameters_per_round: see diameters_per_round_given
+  std::vector<double> diameters_m;  // grid
+  SearchSettings search;            // diameters_per_round: see diameters_per_round_given
   bool diameters_per_round_given = false;
-  std::optional<int> workers;            // study.workers, if given
+  std::optional<int> workers;  // study.workers, if given
   ResolutionRule resolution = ResolutionRule::fixed;
   int particles_across_projectile = 0;
   TimingRule timing = TimingRule::from_case;
   double transit_factor = 1.2;
   double after_arrival_s = 10e-6;
-  double transit_length_m = 0;           // projectile standoff to the rear face of the rear wall
+  double transit_length_m = 0;              // projectile standoff to the rear face of the rear wall
   std::vector<std::string> case_overrides;  // study.case_set
-  bool has_ble = false;                  // [study.ble] given (always with bisection)
+  bool has_ble = false;                     // [study.ble] given (always with bisection)
   BleModel ble;
   double projectile_density_kg_m3 = 0;
   ShieldSummary shield;
   std::optional<OverlaySettings> overlay;
-  std::string resolved_toml;             // the study after --set overrides
+  std::string resolved_toml;  // the study after --set overrides
 
   /// The BLE's critical diameter at (v, θ); NaN for a grid study without [study.ble].
   [[nodiscard]] double ble_diameter(double velocity_m_s, double angle_rad) const;
@@ -138,7 +138,7 @@ struct StudyDefinition {
 /// Reads a study file and applies --set overrides (KEY is a TOML path in the study file,
 /// e.g. study.bisection.relative_tolerance=0.02). Reads the base case (with case_set and, for
 /// each velocity and angle, the projectile overrides, so a case that cannot run is an error
-/// now rather than after hours). Throws geometry::InputError with one line.
+/// now rather than after hours). Throws core::InputError with one line.
 [[nodiscard]] StudyDefinition read_study(const std::filesystem::path& file,
                                          const std::vector<std::string>& overrides = {});
 

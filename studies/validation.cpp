@@ -1,27 +1,27 @@
 #include "studies/validation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <chrono>
 #include <cctype>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <ostream>
 
-#include <fmt/format.h>
-
-#include "geometry/build_info.hpp"
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
+#include "core/build_info.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
 #include "studies/ble.hpp"
 #include "studies/detail/driver_support.hpp"
 #include "studies/process.hpp"
 
 namespace sphield::studies {
 namespace fs = std::filesystem;
-using geometry::InputError;
+using core::InputError;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -34,11 +34,21 @@ struct Column {
   const char* unit;
 };
 constexpr Column columns[] = {
-    {"source", ""},           {"shotID", ""},          {"proj_mat", ""},
-    {"proj_density", "g/cm3"}, {"proj_diam", "cm"},     {"angle", "deg"},
-    {"velocity", "km/s"},     {"bumper_mat", ""},      {"bumper_density", "g/cm3"},
-    {"bumper_thick", "cm"},   {"standoff", "cm"},      {"wall_mat", ""},
-    {"wall_density", "g/cm3"}, {"wall_yield", "ksi"},  {"wall_thick", "cm"},
+    {"source", ""},
+    {"shotID", ""},
+    {"proj_mat", ""},
+    {"proj_density", "g/cm3"},
+    {"proj_diam", "cm"},
+    {"angle", "deg"},
+    {"velocity", "km/s"},
+    {"bumper_mat", ""},
+    {"bumper_density", "g/cm3"},
+    {"bumper_thick", "cm"},
+    {"standoff", "cm"},
+    {"wall_mat", ""},
+    {"wall_density", "g/cm3"},
+    {"wall_yield", "ksi"},
+    {"wall_thick", "cm"},
     {"result", ""},
 };
 
@@ -65,10 +75,14 @@ std::string trimmed(const std::string& s) {
 std::string verdict_word(bool perforated) { return perforated ? "perforated" : "not_perforated"; }
 
 nlohmann::json confusion_json(const Confusion& c) {
-  return {{"true_positive", c.true_positive},   {"false_positive", c.false_positive},
-          {"true_negative", c.true_negative},   {"false_negative", c.false_negative},
-          {"undecided", c.undecided},           {"shots", c.total()},
-          {"right", c.right()},                 {"share_right", c.share_right()}};
+  return {{"true_positive", c.true_positive},
+          {"false_positive", c.false_positive},
+          {"true_negative", c.true_negative},
+          {"false_negative", c.false_negative},
+          {"undecided", c.undecided},
+          {"shots", c.total()},
+          {"right", c.right()},
+          {"share_right", c.share_right()}};
 }
 
 void count(Confusion& c, bool test_perforated, const std::string& verdict) {
@@ -87,11 +101,15 @@ double Confusion::share_right() const {
   return total() > 0 ? static_cast<double>(right()) / total() : 0.0;
 }
 
-std::vector<WhippleShot> read_whipple_shots(const fs::path& csv, std::vector<SkippedShot>* skipped) {
+std::vector<WhippleShot> read_whipple_shots(const fs::path& csv,
+                                            std::vector<SkippedShot>* skipped) {
   std::ifstream in(csv);
-  if (!in) throw InputError(geometry::input_error_text(csv.string(), 0, "", "", "cannot read the test database"));
-  auto fail = [&](int line, const std::string& key, const std::string& value, const std::string& reason) {
-    throw InputError(geometry::input_error_text(csv.string(), line, key, value, reason));
+  if (!in)
+    throw InputError(
+        core::input_error_text(csv.string(), 0, "", "", "cannot read the test database"));
+  auto fail = [&](int line, const std::string& key, const std::string& value,
+                  const std::string& reason) {
+    throw InputError(core::input_error_text(csv.string(), line, key, value, reason));
   };
   std::string header_line, units_line;
   if (!std::getline(in, header_line) || !std::getline(in, units_line)) {
@@ -104,7 +122,8 @@ std::vector<WhippleShot> read_whipple_shots(const fs::path& csv, std::vector<Ski
   for (std::size_t i = 0; i < header.size(); ++i) index[trimmed(header[i])] = i;
   for (const auto& c : columns) {
     const auto it = index.find(c.name);
-    if (it == index.end()) fail(1, c.name, "", "missing column (schema of the pyBLOSSUM Whipple database)");
+    if (it == index.end())
+      fail(1, c.name, "", "missing column (schema of the pyBLOSSUM Whipple database)");
     const std::string unit = it->second < units.size() ? trimmed(units[it->second]) : "";
     if (*c.unit != '\0' && unit != c.unit) {
       fail(2, c.name, unit, fmt::format("the units row must give '{}' for this column", c.unit));
@@ -130,7 +149,8 @@ std::vector<WhippleShot> read_whipple_shots(const fs::path& csv, std::vector<Ski
       }
       double v = 0;
       const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-      if (ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(v)) fail(line_number, name, t, "not a number");
+      if (ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(v))
+        fail(line_number, name, t, "not a number");
       return v;
     };
     WhippleShot s;
@@ -161,15 +181,19 @@ std::vector<WhippleShot> read_whipple_shots(const fs::path& csv, std::vector<Ski
     } else if (result != "NP") {
       fail(line_number, "result", result, "must be P (perforated) or NP (not perforated)");
     }
-    for (const auto& [name, value] :
-         {std::pair{"proj_density", s.projectile_density_kg_m3}, {"proj_diam", s.diameter_m},
-          {"velocity", s.velocity_m_s}, {"bumper_density", s.bumper_density_kg_m3},
-          {"bumper_thick", s.bumper_thickness_m}, {"standoff", s.standoff_m},
-          {"wall_density", s.wall_density_kg_m3}, {"wall_yield", s.wall_yield_pa},
-          {"wall_thick", s.wall_thickness_m}}) {
+    for (const auto& [name, value] : {std::pair{"proj_density", s.projectile_density_kg_m3},
+                                      {"proj_diam", s.diameter_m},
+                                      {"velocity", s.velocity_m_s},
+                                      {"bumper_density", s.bumper_density_kg_m3},
+                                      {"bumper_thick", s.bumper_thickness_m},
+                                      {"standoff", s.standoff_m},
+                                      {"wall_density", s.wall_density_kg_m3},
+                                      {"wall_yield", s.wall_yield_pa},
+                                      {"wall_thick", s.wall_thickness_m}}) {
       if (!(value > 0)) fail(line_number, name, text(name), "must be > 0");
     }
-    if (!(s.angle_rad >= 0 && s.angle_rad < 90 * deg)) fail(line_number, "angle", text("angle"), "must be in [0, 90) deg");
+    if (!(s.angle_rad >= 0 && s.angle_rad < 90 * deg))
+      fail(line_number, "angle", text("angle"), "must be in [0, 90) deg");
     shots.push_back(std::move(s));
   }
   return shots;
@@ -183,9 +207,13 @@ std::optional<AlloyMapping> library_alloy(const std::string& name) {
       {"AA7075-T6", {"Al7075-T6", ""}},
       {"AA1100-O", {"Al1100-O", ""}},
       {"AA2219-T87", {"Al2219-T87", ""}},
-      {"AA6061-T651", {"Al6061-T6", "AA6061-T651 (T6, stress-relieved by stretching) run as Al6061-T6"}},
-      {"AA2219-T851", {"Al2219-T87", "AA2219-T851 (another precipitation-hardened temper of 2219) run as Al2219-T87"}},
-      {"AA99.9%", {"Al1100-O", "AA99.9% (commercially pure aluminium) run as Al1100-O (99.0 % Al, annealed)"}},
+      {"AA6061-T651",
+       {"Al6061-T6", "AA6061-T651 (T6, stress-relieved by stretching) run as Al6061-T6"}},
+      {"AA2219-T851",
+       {"Al2219-T87",
+        "AA2219-T851 (another precipitation-hardened temper of 2219) run as Al2219-T87"}},
+      {"AA99.9%",
+       {"Al1100-O", "AA99.9% (commercially pure aluminium) run as Al1100-O (99.0 % Al, annealed)"}},
   };
   const auto it = known.find(name);
   if (it == known.end()) return std::nullopt;
@@ -200,33 +228,41 @@ LayerWidths layer_widths(const WhippleShot& shot) {
 double shot_ble_diameter(const WhippleShot& shot) {
   const WhippleShield shield{shot.bumper_thickness_m, shot.bumper_density_kg_m3, shot.standoff_m,
                              shot.wall_thickness_m, shot.wall_yield_pa};
-  return whipple_critical_diameter(shield, shot.projectile_density_kg_m3, shot.velocity_m_s, shot.angle_rad);
+  return whipple_critical_diameter(shield, shot.projectile_density_kg_m3, shot.velocity_m_s,
+                                   shot.angle_rad);
 }
 
-std::vector<PlannedShot> plan_validation(const std::vector<WhippleShot>& shots, const ValidationFilters& filters,
-                                         const ValidationSettings& settings, std::vector<SkippedShot>* skipped) {
+std::vector<PlannedShot> plan_validation(const std::vector<WhippleShot>& shots,
+                                         const ValidationFilters& filters,
+                                         const ValidationSettings& settings,
+                                         std::vector<SkippedShot>* skipped) {
   std::vector<PlannedShot> plan;
   std::map<std::string, int> ids;
   for (const WhippleShot& s : shots) {
     if (filters.max_shots && plan.size() >= *filters.max_shots) break;
-    if (s.velocity_m_s < filters.min_velocity_m_s || s.velocity_m_s > filters.max_velocity_m_s) continue;
+    if (s.velocity_m_s < filters.min_velocity_m_s || s.velocity_m_s > filters.max_velocity_m_s)
+      continue;
     if (!filters.oblique && s.angle_rad != 0.0) continue;
     if (filters.max_standoff_m && s.standoff_m > *filters.max_standoff_m) continue;
     if (!filters.series.empty() && !filters.series.contains(s.series)) continue;
     PlannedShot p;
     p.shot = s;
     p.ble_diameter_m = shot_ble_diameter(s);
-    if (filters.near_limit && !(std::abs(s.diameter_m / p.ble_diameter_m - 1.0) < *filters.near_limit)) continue;
+    if (filters.near_limit &&
+        !(std::abs(s.diameter_m / p.ble_diameter_m - 1.0) < *filters.near_limit))
+      continue;
     std::string id = file_safe(s.series) + "_" + file_safe(s.shot_id);
     if (ids[id]++ > 0) id += fmt::format("_L{}", s.line);
     p.id = id;
     std::string missing;
     for (const auto& [alloy, role, target] :
          {std::tuple{&s.projectile_alloy, "projectile", &p.projectile_material},
-          {&s.bumper_alloy, "bumper", &p.bumper_material}, {&s.wall_alloy, "rear wall", &p.wall_material}}) {
+          {&s.bumper_alloy, "bumper", &p.bumper_material},
+          {&s.wall_alloy, "rear wall", &p.wall_material}}) {
       const auto m = library_alloy(*alloy);
       if (!m) {
-        if (missing.empty()) missing = fmt::format("the {} alloy '{}' is not in the material library", role, *alloy);
+        if (missing.empty())
+          missing = fmt::format("the {} alloy '{}' is not in the material library", role, *alloy);
         continue;
       }
       *target = m->material;
@@ -241,22 +277,28 @@ std::vector<PlannedShot> plan_validation(const std::vector<WhippleShot>& shots, 
     }
     // N particles through the bumper, and at least N through the rear wall and across the
     // projectile where those are thinner (a 9.5 mm bumper before a 1.6 mm rear wall).
-    p.spacing_m = std::min({s.bumper_thickness_m, s.wall_thickness_m, s.diameter_m}) / settings.bumper_particles;
+    p.spacing_m = std::min({s.bumper_thickness_m, s.wall_thickness_m, s.diameter_m}) /
+                  settings.bumper_particles;
     p.rear_wall_front_m = s.bumper_thickness_m + s.standoff_m;
     const double path = p.spacing_m + s.bumper_thickness_m + s.standoff_m + s.wall_thickness_m;
-    p.end_time_s = settings.transit_factor * path / (s.velocity_m_s * std::cos(s.angle_rad)) + settings.after_arrival_s;
+    p.end_time_s = settings.transit_factor * path / (s.velocity_m_s * std::cos(s.angle_rad)) +
+                   settings.after_arrival_s;
     p.case_toml = shot_case_toml(p, settings);
     try {
-      const geometry::Case c = geometry::read_case_text(p.case_toml, fs::path("shots") / (id + ".toml"), settings.case_set);
-      p.estimated_particles = geometry::estimated_particles(c);
+      const core::Case c =
+          core::read_case_text(p.case_toml, fs::path("shots") / (id + ".toml"), settings.case_set);
+      p.estimated_particles = core::estimated_particles(c);
     } catch (const InputError& e) {
-      if (skipped != nullptr) skipped->push_back({s.line, id, std::string("its case is refused: ") + e.what()});
+      if (skipped != nullptr)
+        skipped->push_back({s.line, id, std::string("its case is refused: ") + e.what()});
       continue;
     }
     if (filters.max_particles && p.estimated_particles > *filters.max_particles) {
       if (skipped != nullptr) {
-        skipped->push_back({s.line, id, fmt::format("about {:.3g} particles, above the limit of {:.3g} (--max-particles)",
-                                                    p.estimated_particles, *filters.max_particles)});
+        skipped->push_back(
+            {s.line, id,
+             fmt::format("about {:.3g} particles, above the limit of {:.3g} (--max-particles)",
+                         p.estimated_particles, *filters.max_particles)});
       }
       continue;
     }
@@ -271,8 +313,8 @@ std::string shot_case_toml(const PlannedShot& p, const ValidationSettings& setti
   std::string t = fmt::format(
       "# sphield-validate: shot {} of {} (line {} of the test database), test result {}.\n"
       "# Alloys: projectile {}, bumper {}, rear wall {} (database names).\n",
-      s.shot_id, s.series, s.line, s.perforated ? "P (perforated)" : "NP (not perforated)", s.projectile_alloy,
-      s.bumper_alloy, s.wall_alloy);
+      s.shot_id, s.series, s.line, s.perforated ? "P (perforated)" : "NP (not perforated)",
+      s.projectile_alloy, s.bumper_alloy, s.wall_alloy);
   for (const auto& note : p.surrogates) t += "# Surrogate: " + note + ".\n";
   const bool normal = s.angle_rad == 0.0;
   t += fmt::format(
@@ -281,7 +323,8 @@ std::string shot_case_toml(const PlannedShot& p, const ValidationSettings& setti
       "dimension = \"{}\"\n"
       "spacing = \"{:.9g} mm\"            # min(bumper, rear wall, projectile) / {}\n"
       "end_time = \"{:.9g} us\"\n\n",
-      p.id, normal ? "axisymmetric" : "3d", p.spacing_m * 1e3, settings.bumper_particles, p.end_time_s * 1e6);
+      p.id, normal ? "axisymmetric" : "3d", p.spacing_m * 1e3, settings.bumper_particles,
+      p.end_time_s * 1e6);
   t += fmt::format(
       "[projectile]\n"
       "material = \"{}\"\n"
@@ -290,7 +333,8 @@ std::string shot_case_toml(const PlannedShot& p, const ValidationSettings& setti
       "velocity = \"{:.9g} km/s\"\n"
       "angle = \"{:.9g} deg\"\n"
       "standoff = \"{:.9g} mm\"\n\n",
-      p.projectile_material, s.diameter_m * 1e3, s.velocity_m_s * 1e-3, s.angle_rad / deg, p.spacing_m * 1e3);
+      p.projectile_material, s.diameter_m * 1e3, s.velocity_m_s * 1e-3, s.angle_rad / deg,
+      p.spacing_m * 1e3);
   t += fmt::format(
       "[[layer]]\n"
       "name = \"bumper\"\n"
@@ -315,24 +359,29 @@ std::string shot_case_toml(const PlannedShot& p, const ValidationSettings& setti
 }
 
 std::string validation_definition(const ValidationSettings& settings) {
-  std::string text = fmt::format("bumper_particles {}\ntransit_factor {}\nafter_arrival_s {}\nsnapshots {}\n",
-                                 settings.bumper_particles, settings.transit_factor, settings.after_arrival_s,
-                                 settings.snapshots);
+  std::string text =
+      fmt::format("bumper_particles {}\ntransit_factor {}\nafter_arrival_s {}\nsnapshots {}\n",
+                  settings.bumper_particles, settings.transit_factor, settings.after_arrival_s,
+                  settings.snapshots);
   for (const auto& o : settings.case_set) text += "set " + o + "\n";
   return text;
 }
 
 std::string simulated_verdict(const CaseResult& result) {
   switch (result.verdict) {
-    case Verdict::perforated: return "perforated";
-    case Verdict::not_perforated: return "not_perforated";
-    case Verdict::failed: break;
+    case Verdict::perforated:
+      return "perforated";
+    case Verdict::not_perforated:
+      return "not_perforated";
+    case Verdict::failed:
+      break;
   }
   return "undecided";
 }
 
 std::string validation_csv_header() {
-  return "shot,series,line,velocity_m_s,angle_deg,diameter_m,test_verdict,simulated_verdict,failure_mode,"
+  return "shot,series,line,velocity_m_s,angle_deg,diameter_m,test_verdict,simulated_verdict,"
+         "failure_mode,"
          "ble_verdict,ble_diameter_m,d_over_dc_ble,spacing_m,particles_through_bumper,wall_seconds,"
          "end_time_extensions,message";
 }
@@ -342,7 +391,8 @@ std::string validation_csv(const ValidationOutcome& o) {
   auto quoted = [](const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";
-    for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+    for (const char c : s)
+      q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
     return q + "\"";
   };
   for (std::size_t i = 0; i < o.plan.size(); ++i) {
@@ -350,12 +400,13 @@ std::string validation_csv(const ValidationOutcome& o) {
     const WhippleShot& s = p.shot;
     const auto& r = o.results[i];
     const double ratio = s.diameter_m / p.ble_diameter_m;
-    text += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{},{},{},{},{:.6g},{:.4f},{:.6g},{:.6g},{},{},{}\n", quoted(p.id), quoted(s.series),
-                        s.line, s.velocity_m_s, s.angle_rad / deg, s.diameter_m, verdict_word(s.perforated),
-                        r ? simulated_verdict(*r) : "", r ? r->failure_mode : "", verdict_word(ratio >= 1.0),
-                        p.ble_diameter_m, ratio, p.spacing_m, s.bumper_thickness_m / p.spacing_m,
-                        r ? fmt::format("{:.1f}", r->wall_seconds) : "", r ? std::to_string(r->extensions) : "",
-                        r ? quoted(r->message) : "");
+    text += fmt::format(
+        "{},{},{},{:.6g},{:.6g},{:.6g},{},{},{},{},{:.6g},{:.4f},{:.6g},{:.6g},{},{},{}\n",
+        quoted(p.id), quoted(s.series), s.line, s.velocity_m_s, s.angle_rad / deg, s.diameter_m,
+        verdict_word(s.perforated), r ? simulated_verdict(*r) : "", r ? r->failure_mode : "",
+        verdict_word(ratio >= 1.0), p.ble_diameter_m, ratio, p.spacing_m,
+        s.bumper_thickness_m / p.spacing_m, r ? fmt::format("{:.1f}", r->wall_seconds) : "",
+        r ? std::to_string(r->extensions) : "", r ? quoted(r->message) : "");
   }
   return text;
 }
@@ -389,8 +440,10 @@ nlohmann::json validation_json(const ValidationOutcome& o, const ValidationSetti
                            {"ble_verdict", verdict_word(ratio >= 1.0)},
                            {"spacing_m", p.spacing_m},
                            {"estimated_particles", p.estimated_particles},
-                           {"materials", {{"projectile", p.projectile_material}, {"bumper", p.bumper_material},
-                                          {"rear_wall", p.wall_material}}},
+                           {"materials",
+                            {{"projectile", p.projectile_material},
+                             {"bumper", p.bumper_material},
+                             {"rear_wall", p.wall_material}}},
                            {"surrogates", p.surrogates},
                            {"case_file", "shots/" + p.id + ".toml"},
                            {"directory", "cases/" + p.id}};
@@ -424,12 +477,13 @@ nlohmann::json validation_json(const ValidationOutcome& o, const ValidationSetti
     return j;
   };
   nlohmann::json skipped = nlohmann::json::array();
-  for (const auto& s : o.skipped) skipped.push_back({{"line", s.line}, {"id", s.id}, {"reason", s.reason}});
+  for (const auto& s : o.skipped)
+    skipped.push_back({{"line", s.line}, {"id", s.id}, {"reason", s.reason}});
   nlohmann::json series = nlohmann::json::array();
   for (const auto& s : filters.series) series.push_back(s);
   return {
-      {"sphield_version", geometry::sphield_version()},
-      {"git_revision", geometry::git_revision()},
+      {"sphield_version", core::sphield_version()},
+      {"git_revision", core::git_revision()},
       {"tests_csv", tests_csv.string()},
       {"settings",
        {{"bumper_particles", settings.bumper_particles},
@@ -441,13 +495,16 @@ nlohmann::json validation_json(const ValidationOutcome& o, const ValidationSetti
         {"layer_widths", "bumper max(12 d, 30 t_b); rear wall 2 S + 4 d"}}},
       {"filters",
        {{"min_velocity_m_s", filters.min_velocity_m_s},
-        {"max_velocity_m_s", filters.max_velocity_m_s < 1e299 ? nlohmann::json(filters.max_velocity_m_s) : nullptr},
+        {"max_velocity_m_s",
+         filters.max_velocity_m_s < 1e299 ? nlohmann::json(filters.max_velocity_m_s) : nullptr},
         {"oblique", filters.oblique},
         {"near_limit", filters.near_limit ? nlohmann::json(*filters.near_limit) : nullptr},
-        {"max_standoff_m", filters.max_standoff_m ? nlohmann::json(*filters.max_standoff_m) : nullptr},
+        {"max_standoff_m",
+         filters.max_standoff_m ? nlohmann::json(*filters.max_standoff_m) : nullptr},
         {"series", series},
         {"max_shots", filters.max_shots ? nlohmann::json(*filters.max_shots) : nullptr},
-        {"max_particles", filters.max_particles ? nlohmann::json(*filters.max_particles) : nullptr}}},
+        {"max_particles",
+         filters.max_particles ? nlohmann::json(*filters.max_particles) : nullptr}}},
       {"counts",
        {{"planned", o.plan.size()},
         {"finished", finished},
@@ -466,8 +523,9 @@ nlohmann::json validation_json(const ValidationOutcome& o, const ValidationSetti
 }
 
 ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<SkippedShot> skipped,
-                                 const ValidationSettings& settings, const ValidationFilters& filters,
-                                 Executor& executor, const ValidationRunOptions& options) {
+                                 const ValidationSettings& settings,
+                                 const ValidationFilters& filters, Executor& executor,
+                                 const ValidationRunOptions& options) {
   const auto start = Clock::now();
   const fs::path out = options.output_directory;
   fs::create_directories(out / "cases");
@@ -478,10 +536,10 @@ ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<Skip
   const std::string definition = validation_definition(settings);
   if (fs::exists(definition_file)) {
     if (detail::read_text(definition_file) != definition) {
-      throw InputError(geometry::input_error_text(
-          definition_file.string(), 0, "", "",
-          "this directory holds a validation with other settings (bumper particles, timing or --set); "
-          "use a new output directory"));
+      throw InputError(core::input_error_text(definition_file.string(), 0, "", "",
+                                              "this directory holds a validation with other "
+                                              "settings (bumper particles, timing or --set); "
+                                              "use a new output directory"));
     }
   } else {
     write_file_atomically(definition_file, definition);
@@ -489,10 +547,11 @@ ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<Skip
   for (const PlannedShot& p : plan) {
     const fs::path file = out / "shots" / (p.id + ".toml");
     if (fs::exists(file) && detail::read_text(file) != p.case_toml) {
-      throw InputError(geometry::input_error_text(
-          file.string(), 0, "", "",
-          "this shot's case differs from the one this directory was run with (another test database "
-          "row under the same id?); use a new output directory"));
+      throw InputError(
+          core::input_error_text(file.string(), 0, "", "",
+                                 "this shot's case differs from the one this directory was run "
+                                 "with (another test database "
+                                 "row under the same id?); use a new output directory"));
     }
   }
   for (const PlannedShot& p : plan) {
@@ -543,15 +602,17 @@ ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<Skip
     }
     const double mean = o.ran > 0 ? case_seconds / o.ran : NAN;
     const double eta = mean * static_cast<double>(pending.size()) / std::max(1, executor.slots());
-    *options.log << fmt::format("validate: {}/{} shots done ({} kept), {} running, {} queued; right so far {}/{} "
-                                "({} decided); ETA ~{}\n",
-                                done, o.plan.size(), o.kept, executor.running(), executor.queued(), right, done,
-                                decided, pending.empty() ? std::string("0s") : detail::duration_text(eta))
-                 << std::flush;
+    *options.log
+        << fmt::format(
+               "validate: {}/{} shots done ({} kept), {} running, {} queued; right so far {}/{} "
+               "({} decided); ETA ~{}\n",
+               done, o.plan.size(), o.kept, executor.running(), executor.queued(), right, done,
+               decided, pending.empty() ? std::string("0s") : detail::duration_text(eta))
+        << std::flush;
   };
   if (options.log != nullptr) {
-    *options.log << fmt::format("validate: {} shot(s) planned, {} skipped, {}, output {}\n", o.plan.size(),
-                                o.skipped.size(), executor.describe(), out.string());
+    *options.log << fmt::format("validate: {} shot(s) planned, {} skipped, {}, output {}\n",
+                                o.plan.size(), o.skipped.size(), executor.describe(), out.string());
   }
   write_outputs();
   progress();
@@ -560,7 +621,8 @@ ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<Skip
     const std::vector<CaseResult> results = executor.collect(std::chrono::milliseconds(500));
     for (const CaseResult& r : results) {
       const auto it = pending.find(r.id);
-      if (it == pending.end()) throw std::logic_error("validate: result for a shot that was not submitted: " + r.id);
+      if (it == pending.end())
+        throw std::logic_error("validate: result for a shot that was not submitted: " + r.id);
       const std::size_t i = it->second;
       pending.erase(it);
       store_result(out, r);
@@ -575,7 +637,8 @@ ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<Skip
     }
     if (!results.empty()) write_outputs();
     const auto now = Clock::now();
-    if (!results.empty() || std::chrono::duration<double>(now - last_progress).count() >= options.progress_interval_s) {
+    if (!results.empty() ||
+        std::chrono::duration<double>(now - last_progress).count() >= options.progress_interval_s) {
       progress();
       last_progress = now;
     }

@@ -14,10 +14,11 @@
 // oblique shot, only when asked), the database's alloys mapped to the material library
 // (library_alloy: exact tempers, or a named surrogate, or the shot is skipped with the reason),
 // spacing = min(bumper thickness, rear-wall thickness, projectile diameter) / bumper_particles
-// (N through the bumper of a usual Whipple shield, never fewer through the others), layer widths from the debris cone
-// (layer_widths), end time = transit_factor x (projectile standoff + bumper + gap + rear wall) /
-// (v cos θ) + after_arrival; the case runner continues a run whose debris had not reached the
-// rear wall (case_runner.hpp), and a run that never decides is a wrong answer, not a "held".
+// (N through the bumper of a usual Whipple shield, never fewer through the others), layer widths
+// from the debris cone (layer_widths), end time = transit_factor x (projectile standoff + bumper +
+// gap + rear wall) / (v cos θ) + after_arrival; the case runner continues a run whose debris had
+// not reached the rear wall (case_runner.hpp), and a run that never decides is a wrong answer, not
+// a "held".
 //
 // VAL/ (written as results arrive; a killed validation resumes with the same command):
 //   VAL/validation-definition.txt   what decides the cases; a resumed validation must match
@@ -29,12 +30,11 @@
 //                                    series and by velocity regime, and every shot
 #include <filesystem>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "studies/case_runner.hpp"
 #include "studies/executor.hpp"
@@ -42,8 +42,8 @@
 namespace sphield::studies {
 
 struct WhippleShot {
-  int line = 0;                      // in the CSV file
-  std::string series, shot_id;       // source column, shotID column
+  int line = 0;                                            // in the CSV file
+  std::string series, shot_id;                             // source column, shotID column
   std::string projectile_alloy, bumper_alloy, wall_alloy;  // database names ("AA2017-T4")
   double projectile_density_kg_m3 = 0;
   double diameter_m = 0;
@@ -51,7 +51,7 @@ struct WhippleShot {
   double velocity_m_s = 0;
   double bumper_density_kg_m3 = 0;
   double bumper_thickness_m = 0;
-  double standoff_m = 0;             // rear face of the bumper to the front face of the rear wall
+  double standoff_m = 0;  // rear face of the bumper to the front face of the rear wall
   double wall_density_kg_m3 = 0;
   double wall_yield_pa = 0;
   double wall_thickness_m = 0;
@@ -61,15 +61,15 @@ struct WhippleShot {
 /// A row, or a whole shot, left out, with the reason.
 struct SkippedShot {
   int line = 0;
-  std::string id;      // empty for an unreadable row
+  std::string id;  // empty for an unreadable row
   std::string reason;
 };
 
 /// Reads the database. A missing column or a units row other than the schema's is an
-/// geometry::InputError naming the file, line and column; so is an unreadable number or a result
+/// core::InputError naming the file, line and column; so is an unreadable number or a result
 /// other than P / NP. Rows with an empty required value go to *skipped.
-[[nodiscard]] std::vector<WhippleShot> read_whipple_shots(const std::filesystem::path& csv,
-                                                          std::vector<SkippedShot>* skipped = nullptr);
+[[nodiscard]] std::vector<WhippleShot> read_whipple_shots(
+    const std::filesystem::path& csv, std::vector<SkippedShot>* skipped = nullptr);
 
 /// The material library's name for a database alloy, and whether it is a surrogate.
 struct AlloyMapping {
@@ -82,20 +82,20 @@ struct AlloyMapping {
 struct ValidationFilters {
   double min_velocity_m_s = 0;
   double max_velocity_m_s = 1e300;
-  bool oblique = false;                    // false: normal incidence only (angle 0)
-  std::optional<double> near_limit;        // keep |d / d_c(BLE) - 1| < F
+  bool oblique = false;              // false: normal incidence only (angle 0)
+  std::optional<double> near_limit;  // keep |d / d_c(BLE) - 1| < F
   std::optional<double> max_standoff_m;
-  std::set<std::string> series;            // empty: every series
-  std::optional<std::size_t> max_shots;    // first N of those kept (file order)
-  std::optional<double> max_particles;     // skip shots whose layout would be larger (estimate)
+  std::set<std::string> series;          // empty: every series
+  std::optional<std::size_t> max_shots;  // first N of those kept (file order)
+  std::optional<double> max_particles;   // skip shots whose layout would be larger (estimate)
 };
 
 struct ValidationSettings {
-  int bumper_particles = 4;                // spacing = min(t_b, t_w, d) / N
+  int bumper_particles = 4;  // spacing = min(t_b, t_w, d) / N
   double transit_factor = 1.3;
   double after_arrival_s = 10e-6;
-  int snapshots = 12;                      // snapshots over the end time
-  std::vector<std::string> case_set;       // extra --set of every case (TOML path = value)
+  int snapshots = 12;                 // snapshots over the end time
+  std::vector<std::string> case_set;  // extra --set of every case (TOML path = value)
 };
 
 /// Lateral extents of the two plates (diameters), from the debris cone: the bumper 12 projectile
@@ -115,15 +115,15 @@ struct LayerWidths {
 /// One shot of the validation: the shot, its case and what decides it.
 struct PlannedShot {
   WhippleShot shot;
-  std::string id;                          // "<series>_<shotID>" (file-name safe), unique
+  std::string id;  // "<series>_<shotID>" (file-name safe), unique
   std::string projectile_material, bumper_material, wall_material;
-  std::vector<std::string> surrogates;     // notes for the surrogates used
+  std::vector<std::string> surrogates;  // notes for the surrogates used
   double spacing_m = 0;
   double end_time_s = 0;
   double ble_diameter_m = 0;
-  double rear_wall_front_m = 0;            // in the case frame (bumper's front face at 0)
-  double estimated_particles = 0;          // geometry::estimated_particles() of the case
-  std::string case_toml;                   // the case file's text
+  double rear_wall_front_m = 0;    // in the case frame (bumper's front face at 0)
+  double estimated_particles = 0;  // core::estimated_particles() of the case
+  std::string case_toml;           // the case file's text
 };
 
 /// Selects and maps the shots. Shots the filters drop are not listed; shots that pass the
@@ -136,7 +136,8 @@ struct PlannedShot {
                                                        std::vector<SkippedShot>* skipped);
 
 /// The case file of one shot (TOML text).
-[[nodiscard]] std::string shot_case_toml(const PlannedShot& planned, const ValidationSettings& settings);
+[[nodiscard]] std::string shot_case_toml(const PlannedShot& planned,
+                                         const ValidationSettings& settings);
 
 /// What decides every case besides its own file (the settings); a resumed validation must find
 /// the same text in VAL/validation-definition.txt, and each shot's case file must be unchanged
@@ -146,7 +147,7 @@ struct PlannedShot {
 /// A confusion matrix: positive = perforated (rear wall failed).
 struct Confusion {
   int true_positive = 0, false_positive = 0, true_negative = 0, false_negative = 0;
-  int undecided = 0;                       // simulation only: runs that gave no verdict
+  int undecided = 0;  // simulation only: runs that gave no verdict
   [[nodiscard]] int total() const {
     return true_positive + false_positive + true_negative + false_negative + undecided;
   }
@@ -162,7 +163,7 @@ struct ValidationOutcome {
   std::vector<PlannedShot> plan;
   std::vector<std::optional<CaseResult>> results;  // same order as plan; nullopt: not run yet
   std::vector<SkippedShot> skipped;
-  int kept = 0;                            // results taken from an interrupted earlier run
+  int kept = 0;  // results taken from an interrupted earlier run
   int ran = 0;
   double wall_seconds = 0;
 };
@@ -178,16 +179,17 @@ struct ValidationRunOptions {
   std::filesystem::path output_directory;  // VAL/
   std::filesystem::path tests_csv;         // for validation.json
   bool retry_failed = false;
-  std::ostream* log = nullptr;             // progress lines; null: quiet
+  std::ostream* log = nullptr;  // progress lines; null: quiet
   double progress_interval_s = 15;
 };
 
 /// Writes the shots' case files, runs every shot without a result through the executor (the
 /// executor's RunnerConfig must have study_directory = VAL/), and rewrites validation.csv and
-/// validation.json as results arrive. Throws geometry::InputError when VAL/ holds a validation
+/// validation.json as results arrive. Throws core::InputError when VAL/ holds a validation
 /// with another definition.
 ValidationOutcome run_validation(std::vector<PlannedShot> plan, std::vector<SkippedShot> skipped,
-                                 const ValidationSettings& settings, const ValidationFilters& filters,
-                                 Executor& executor, const ValidationRunOptions& options);
+                                 const ValidationSettings& settings,
+                                 const ValidationFilters& filters, Executor& executor,
+                                 const ValidationRunOptions& options);
 
 }  // namespace sphield::studies

@@ -18,7 +18,7 @@ function(sphield_add_tests NAME)
   endforeach()
 endfunction()
 
-foreach(component geometry solver postproc studies reports)
+foreach(component core geometry solver postproc studies reports)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt AND NOT component IN_LIST SPHIELD_SKIP)
     add_subdirectory(${component})
   endif()

@@ -13,13 +13,14 @@
 #include <unordered_map>
 #include <utility>
 #include <vector>
-#include "geometry/particle_set.hpp"
+
+#include "core/particle_set.hpp"
 
 namespace sphield::postproc::detail {
 
 class CellList {
  public:
-  CellList(const std::vector<geometry::Vec3d>& positions, const std::vector<std::size_t>& members,
+  CellList(const std::vector<core::Vec3d>& positions, const std::vector<std::size_t>& members,
            double cell_size, int dims)
       : positions_(positions), cell_(cell_size), dims_(dims) {
     if (members.empty()) return;
@@ -53,7 +54,8 @@ class CellList {
     } else {
       std::vector<std::size_t> order(members.size());
       for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
       for (std::size_t k = 0; k < order.size(); ++k) {
         sorted_[k] = members[order[k]];
         auto [it, inserted] = ranges_.try_emplace(keys[order[k]], k, k + 1);
@@ -65,7 +67,7 @@ class CellList {
   /// Calls visit(j) for every member j in the cells that overlap the ball of `radius` around x
   /// (a superset of the members within radius; the caller tests the distance).
   template <class Visit>
-  void for_each_candidate(const geometry::Vec3d& x, double radius, Visit&& visit) const {
+  void for_each_candidate(const core::Vec3d& x, double radius, Visit&& visit) const {
     if (sorted_.empty()) return;
     std::array<std::int64_t, 3> lo{0, 0, 0};
     std::array<std::int64_t, 3> hi{0, 0, 0};
@@ -101,7 +103,7 @@ class CellList {
   }
 
   /// Squared distance in the list's dimensions.
-  [[nodiscard]] double distance2(const geometry::Vec3d& a, const geometry::Vec3d& b) const {
+  [[nodiscard]] double distance2(const core::Vec3d& a, const core::Vec3d& b) const {
     double d2 = 0;
     for (int d = 0; d < dims_; ++d) {
       const double dx = a[static_cast<std::size_t>(d)] - b[static_cast<std::size_t>(d)];
@@ -111,7 +113,7 @@ class CellList {
   }
 
  private:
-  [[nodiscard]] std::array<std::int64_t, 3> cell_index(const geometry::Vec3d& x) const {
+  [[nodiscard]] std::array<std::int64_t, 3> cell_index(const core::Vec3d& x) const {
     std::array<std::int64_t, 3> c{0, 0, 0};
     for (int d = 0; d < dims_; ++d) {
       const auto ud = static_cast<std::size_t>(d);
@@ -129,14 +131,15 @@ class CellList {
            u(c[2]) * 0x165667B19E3779F9ULL;
   }
 
-  const std::vector<geometry::Vec3d>& positions_;
+  const std::vector<core::Vec3d>& positions_;
   double cell_;
   int dims_;
   bool dense_ = true;
   std::array<std::int64_t, 3> lo_{0, 0, 0};
   std::array<std::int64_t, 3> n_{1, 1, 1};
   std::vector<std::size_t> sorted_;
-  std::vector<std::size_t> start_;  // dense: members of cell c are sorted_[start_[c] .. start_[c+1])
+  std::vector<std::size_t>
+      start_;  // dense: members of cell c are sorted_[start_[c] .. start_[c+1])
   std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> ranges_;  // sparse
 };
 

@@ -45,12 +45,13 @@ class RiemannSolution {
   /// State at similarity coordinate xi = (x - x0) / t.
   [[nodiscard]] GasState sample(double xi) const {
     const double g = g_;
-    if (xi <= u_star_) {  // left of the contact
+    if (xi <= u_star_) {            // left of the contact
       if (p_star_ > l_.pressure) {  // left shock
         const double q = p_star_ / l_.pressure;
         const double s = l_.velocity - cl_ * std::sqrt((g + 1) / (2 * g) * q + (g - 1) / (2 * g));
         if (xi < s) return l_;
-        return {l_.density * (q + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * q + 1), u_star_, p_star_};
+        return {l_.density * (q + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * q + 1), u_star_,
+                p_star_};
       }
       const double c_star = cl_ * std::pow(p_star_ / l_.pressure, (g - 1) / (2 * g));
       const double head = l_.velocity - cl_, tail = u_star_ - c_star;

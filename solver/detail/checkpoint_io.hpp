@@ -4,9 +4,9 @@
 //   /checkpoint/<name>   datasets (double or int32)
 //   root attributes      schema_version, time_s, step, dt_s, particles, dimension, spacing_m,
 //                        case_toml, body_names, material_names (newline-joined)
-// Written in memory and replaced atomically (geometry/atomic_file.hpp: FILE.tmp, fsync, rename),
+// Written in memory and replaced atomically (core/atomic_file.hpp: FILE.tmp, fsync, rename),
 // so the previous checkpoint stays whole until the new one is on the disk; an I/O failure throws
-// geometry::IoError. Reading validates what from_checkpoint indexes with (lengths, finite values,
+// core::IoError. Reading validates what from_checkpoint indexes with (lengths, finite values,
 // ids in range, particle ids a permutation) and throws InputError naming the dataset and index.
 #include <cstdint>
 #include <filesystem>
@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "geometry/particle_set.hpp"
+#include "core/particle_set.hpp"
 #include "solver/materials/material_point.hpp"
 
 namespace sphield::solver::detail {
 
 struct CheckpointData {
-  geometry::ParticleSet meta;  // names, case text, dimension, spacing (no particles)
+  core::ParticleSet meta;  // names, case text, dimension, spacing (no particles)
   double time = 0;
   std::uint64_t step = 0;
   double dt = 0;

@@ -8,16 +8,21 @@
 namespace sphield::solver::detail {
 
 /// Symmetric D x D tensor components: 2-D xx yy xy, 3-D xx yy zz xy xz yz.
-template <int D> inline constexpr int sym_components = D == 3 ? 6 : 3;
+template <int D>
+inline constexpr int sym_components = D == 3 ? 6 : 3;
 /// Component (a, b) of a symmetric tensor in that order.
-template <int D> constexpr int sym_index(int a, int b) {
+template <int D>
+constexpr int sym_index(int a, int b) {
   if (a == b) return a;
-  if constexpr (D == 2) return 2;
-  else return a + b + 2;  // (0,1) -> 3 xy, (0,2) -> 4 xz, (1,2) -> 5 yz
+  if constexpr (D == 2)
+    return 2;
+  else
+    return a + b + 2;  // (0,1) -> 3 xy, (0,2) -> 4 xz, (1,2) -> 5 yz
 }
 
 /// What the gradient pass reads from a neighbour (positions, velocities, h, volume).
-template <int D> struct KinematicRecord {
+template <int D>
+struct KinematicRecord {
   double x[D];
   double v[D];
   double h;
@@ -27,7 +32,8 @@ template <int D> struct KinematicRecord {
 /// What the force pass reads from a particle: kinematics, m, rho, c, P = sigma~/rho~^2 and the
 /// artificial stress R (sym_index order), and the contact pressure terms -max(p, 0) s / rho^2:
 /// as a partner (s from |r| and h) and as itself (s from r and h0, the form its own sum uses).
-template <int D> struct ForceRecord {
+template <int D>
+struct ForceRecord {
   double x[D];
   double v[D];
   double mass;
@@ -47,7 +53,8 @@ template <int D> struct ForceRecord {
 
 /// Sums of the gradient pass: sum_j V_j v_ji (x) grad, the correction matrix B, the
 /// temperature gradient and the conduction heating.
-template <int D> struct GradientSums {
+template <int D>
+struct GradientSums {
   double L[D][D];
   double B[D][D];
   double temperature_gradient[D];
@@ -55,7 +62,8 @@ template <int D> struct GradientSums {
 };
 
 /// Sums of the force pass: acceleration, de/dt and the largest pair signal speed.
-template <int D> struct ForceSums {
+template <int D>
+struct ForceSums {
   double acc[D];
   double de;
   double vsig;

@@ -19,7 +19,10 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
 #pragma omp parallel for schedule(static)
   for (std::int64_t jj = 0; jj < n_all; ++jj) {
     const auto j = static_cast<std::size_t>(jj);
-    for (int d = 0; d < D; ++d) { rec[j].x[d] = x_[d][j]; rec[j].v[d] = v_[d][j]; }
+    for (int d = 0; d < D; ++d) {
+      rec[j].x[d] = x_[d][j];
+      rec[j].v[d] = v_[d][j];
+    }
     rec[j].h = h_[j];
     rec[j].volume = vol_[j];
   }
@@ -41,7 +44,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
   // One block of consecutive particles per thread (any partition gives the same sums).
   const auto blocks = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   pass_blocks_.resize(blocks + 1);
-  for (std::size_t b = 0; b <= blocks; ++b) pass_blocks_[b] = static_cast<std::uint32_t>(n_ * b / blocks);
+  for (std::size_t b = 0; b <= blocks; ++b)
+    pass_blocks_[b] = static_cast<std::uint32_t>(n_ * b / blocks);
   std::uint32_t* const out_j = pair_j_.data();
   double* const out_f = pair_f_.data();
   double* const out_h = pair_h_.data();
@@ -64,8 +68,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
   // loop vectorises (the AVX2 build evaluates four candidates per instruction): f and h_ij for
   // those inside the support, f = 0 marking the rest. The same operations as pair_kernel (the
   // kernel's branch-free shapes), so the factors are the same to the bit.
-  auto kernel_batch_of = [=](auto wendland_tag, const Record& me, const std::uint32_t* cand, std::uint32_t m,
-                             double* bf, double* bh, double* bfn) {
+  auto kernel_batch_of = [=](auto wendland_tag, const Record& me, const std::uint32_t* cand,
+                             std::uint32_t m, double* bf, double* bh, double* bfn) {
     constexpr bool wendland = decltype(wendland_tag)::value;
 #pragma omp simd
     for (std::uint32_t t = 0; t < m; ++t) {
@@ -82,7 +86,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
       const double inv_h = r * inv_hr, q = r * inv_h;
       double hpow = inv_h;
       for (int d = 0; d < D; ++d) hpow *= inv_h;
-      const double dshape = wendland ? Kernel::wendland_shape_derivative(q) : Kernel::cubic_shape_derivative(q);
+      const double dshape =
+          wendland ? Kernel::wendland_shape_derivative(q) : Kernel::cubic_shape_derivative(q);
       const double shape = wendland ? Kernel::wendland_shape(q) : Kernel::cubic_shape(q);
       const double w = shape * inv_q0, w2 = w * w;
       bf[t] = inside ? sigma * hpow * dshape * (hij * inv_hr) : 0.0;
@@ -90,15 +95,20 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
       bfn[t] = w2 * w2;  // artificial stress factor (unused without it)
     }
   };
-  const bool wendland = kernel.kind() == geometry::KernelKind::wendland_c2;
-  auto kernel_batch = [=](const Record& me, const std::uint32_t* cand, std::uint32_t m, double* bf, double* bh,
-                          double* bfn) {
-    if (wendland) kernel_batch_of(std::true_type{}, me, cand, m, bf, bh, bfn);
-    else kernel_batch_of(std::false_type{}, me, cand, m, bf, bh, bfn);
+  const bool wendland = kernel.kind() == core::KernelKind::wendland_c2;
+  auto kernel_batch = [=](const Record& me, const std::uint32_t* cand, std::uint32_t m, double* bf,
+                          double* bh, double* bfn) {
+    if (wendland)
+      kernel_batch_of(std::true_type{}, me, cand, m, bf, bh, bfn);
+    else
+      kernel_batch_of(std::false_type{}, me, cand, m, bf, bh, bfn);
   };
   auto pair_kernel = [=](const Record& a, const Record& b, Pair& g) {
     g.r2 = 0;
-    for (int d = 0; d < D; ++d) { g.dx[d] = a.x[d] - b.x[d]; g.r2 += g.dx[d] * g.dx[d]; }
+    for (int d = 0; d < D; ++d) {
+      g.dx[d] = a.x[d] - b.x[d];
+      g.r2 += g.dx[d] * g.dx[d];
+    }
     g.hij = 0.5 * (a.h + b.h);
     if (g.r2 >= 4.0 * g.hij * g.hij || g.r2 == 0.0) return false;
     // 1/h and 1/r from one division.
@@ -122,7 +132,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
     const Record& b = rec[q];
     const double vp = a.volume, vq = b.volume;
     for (int i = 0; i < D; ++i) {
-      // (v_q - v_p) f dx is the same seen from q (both factors change sign): V_q of it to p, V_p to q.
+      // (v_q - v_p) f dx is the same seen from q (both factors change sign): V_q of it to p, V_p to
+      // q.
       const double dv = (b.v[i] - a.v[i]) * g.f;
       for (int k = 0; k < D; ++k) {
         const double u = dv * g.dx[k];
@@ -146,7 +157,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
         // Cleary & Monaghan (1999) conductive term, pairwise antisymmetric (conserves energy):
         // m_q / (rho_p rho_q) kij (T_p - T_q) f r^2 / (r^2 + 0.01 h^2) for p, the mirror for q.
         const double kij = 4.0 * kp * kq / (kp + kq);
-        double w = kij * (temp[p] - temp[q]) * g.f * g.r2 / ((g.r2 + 0.01 * g.hij * g.hij) * rho[p] * rho[q]);
+        double w = kij * (temp[p] - temp[q]) * g.f * g.r2 /
+                   ((g.r2 + 0.01 * g.hij * g.hij) * rho[p] * rho[q]);
         if constexpr (Axi) {
           // Generalised form: M / (rho~_p rho~_q) * 2 pi r_bar (rho~ = 2 pi r rho).
           const double rp = std::abs(a.x[0]), rq = std::abs(b.x[0]);
@@ -160,7 +172,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
   const auto nblocks = static_cast<std::int64_t>(blocks);
 #pragma omp parallel for schedule(static)
   for (std::int64_t bb = 0; bb < nblocks; ++bb) {
-    const std::uint32_t lo = pass_blocks_[static_cast<std::size_t>(bb)], hi = pass_blocks_[static_cast<std::size_t>(bb) + 1];
+    const std::uint32_t lo = pass_blocks_[static_cast<std::size_t>(bb)],
+                        hi = pass_blocks_[static_cast<std::size_t>(bb) + 1];
     for (std::uint32_t i = lo; i < hi; ++i) sums[i] = Sums{};
     Sums sink{};  // the halves nobody in this block keeps
     // Pairs with a partner in an earlier block come first, in ascending partner index (the
@@ -198,14 +211,21 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
       const std::uint32_t first = offsets[i] + lower_count[i];
       std::uint32_t active = first;
       const std::uint32_t m = offsets[i + 1] - upper[i];
-      if (batch_f.size() < m) { batch_f.resize(m); batch_h.resize(m); batch_fn.resize(m); }
+      if (batch_f.size() < m) {
+        batch_f.resize(m);
+        batch_h.resize(m);
+        batch_fn.resize(m);
+      }
       kernel_batch(me, indices + upper[i], m, batch_f.data(), batch_h.data(), batch_fn.data());
       for (std::uint32_t t = 0; t < m; ++t) {
         if (batch_f[t] == 0.0) continue;  // outside the support (or a zero kernel slope)
         const std::uint32_t j = indices[upper[i] + t];
         Pair g;
         g.r2 = 0;
-        for (int d = 0; d < D; ++d) { g.dx[d] = me.x[d] - rec[j].x[d]; g.r2 += g.dx[d] * g.dx[d]; }
+        for (int d = 0; d < D; ++d) {
+          g.dx[d] = me.x[d] - rec[j].x[d];
+          g.r2 += g.dx[d] * g.dx[d];
+        }
         g.hij = batch_h[t];
         g.f = batch_f[t];
         g.fn = batch_fn[t];
@@ -224,7 +244,10 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
         // near-singular (isolated debris particles) the raw estimate is kept.
         Eigen::Matrix<double, D, D> Lr, Bm;
         for (int a = 0; a < D; ++a)
-          for (int b = 0; b < D; ++b) { Lr(a, b) = self.L[a][b]; Bm(a, b) = self.B[a][b]; }
+          for (int b = 0; b < D; ++b) {
+            Lr(a, b) = self.L[a][b];
+            Bm(a, b) = self.B[a][b];
+          }
         Mat3 C = Mat3::Identity();  // the corrected kernel gradient C grad (C = B^-T)
         if (Bm.determinant() > 0.2) {
           const Eigen::Matrix<double, D, D> Binv = Bm.inverse();
@@ -243,7 +266,8 @@ void Simulation::SPHIELD_PASS(gradient_pass)() {
       L_[i] = Li;
       if constexpr (Thermal) {
         double g2 = 0;
-        for (int d = 0; d < D; ++d) g2 += self.temperature_gradient[d] * self.temperature_gradient[d];
+        for (int d = 0; d < D; ++d)
+          g2 += self.temperature_gradient[d] * self.temperature_gradient[d];
         grad_t2_[i] = g2;
         cond_[i] = self.conduction;
       }
@@ -268,7 +292,10 @@ void Simulation::SPHIELD_PASS(force_pass)() {
   for (std::int64_t jj = 0; jj < n_all; ++jj) {
     const auto j = static_cast<std::size_t>(jj);
     auto& r = rec[j];
-    for (int d = 0; d < D; ++d) { r.x[d] = x_[d][j]; r.v[d] = v_[d][j]; }
+    for (int d = 0; d < D; ++d) {
+      r.x[d] = x_[d][j];
+      r.v[d] = v_[d][j];
+    }
     r.mass = m_[j];
     r.density = rho_[j];
     r.sound_speed = cs_[j];
@@ -284,7 +311,8 @@ void Simulation::SPHIELD_PASS(force_pass)() {
     // What j contributes to a contact pair: its compressive pressure only, ring-scaled.
     const double pc = -std::max(p_[j], 0.0);
     double axi_scale = 1.0;
-    if constexpr (Axi) axi_scale = 1.0 / (two_pi * std::max(std::abs(x_[0][j]), 0.25 * h_[j] / 1.3));
+    if constexpr (Axi)
+      axi_scale = 1.0 / (two_pi * std::max(std::abs(x_[0][j]), 0.25 * h_[j] / 1.3));
     r.contact_pressure = pc * axi_scale / (rho_[j] * rho_[j]);
     // Its own term of a contact pair (real particles: ring radius from r and h0).
     double axi_self = 1.0;
@@ -305,7 +333,8 @@ void Simulation::SPHIELD_PASS(force_pass)() {
   const double* const volp = vol_.data();
 
   // Both halves of the pair (p, q), p < q (grad = f (x_p - x_q)): p's terms into sp, q's into sq.
-  auto pair_force = [=, this](std::size_t p, std::size_t q, double f, double hij, double fn, Sums& sp, Sums& sq) {
+  auto pair_force = [=, this](std::size_t p, std::size_t q, double f, double hij, double fn,
+                              Sums& sp, Sums& sq) {
     const Record& a = rec[p];
     const Record& b = rec[q];
     double dx[D], dv[D], grad[D];
@@ -354,13 +383,13 @@ void Simulation::SPHIELD_PASS(force_pass)() {
     double r_work = 0;  // fn (R_p + R_q) : v_pq (x) grad
     if constexpr (Correct) {
       // Virtual-power partner of the corrected velocity gradient
-      // L_i = sum_j V_j v_ji (x) C_i grad_ij: F_i = sum_j V_i V_j (sigma_i C_i + sigma_j C_j) grad_ij
-      // (antisymmetric in the pair, so momentum is conserved), and de_i = sigma_i : L_i / rho_i
-      // over the same pairs is its exact energy partner. Per unit mass of i, with
-      // V sigma = m P rho~: m_j (P_i C_i rho~_i / rho~_j + P_j C_j rho~_j / rho~_i) grad. The
-      // particle's own stress then acts only through the strain it was computed from; the
-      // plain (P_i + P_j) form adds P_i sum_j m_j grad, which at a free surface is O(h / H) of
-      // a bent plate's stiffness. Artificial stress and viscosity keep the plain form.
+      // L_i = sum_j V_j v_ji (x) C_i grad_ij: F_i = sum_j V_i V_j (sigma_i C_i + sigma_j C_j)
+      // grad_ij (antisymmetric in the pair, so momentum is conserved), and de_i = sigma_i : L_i /
+      // rho_i over the same pairs is its exact energy partner. Per unit mass of i, with V sigma = m
+      // P rho~: m_j (P_i C_i rho~_i / rho~_j + P_j C_j rho~_j / rho~_i) grad. The particle's own
+      // stress then acts only through the strain it was computed from; the plain (P_i + P_j) form
+      // adds P_i sum_j m_j grad, which at a free surface is O(h / H) of a bent plate's stiffness.
+      // Artificial stress and viscosity keep the plain form.
       const Mat3& Cp = corr_[p];
       const Mat3& Cq = corr_[q];
       const double ratio = (mp * volp[q]) / (volp[p] * mq);  // rho~_p / rho~_q
@@ -368,7 +397,10 @@ void Simulation::SPHIELD_PASS(force_pass)() {
       for (int i = 0; i < D; ++i) {
         gp[i] = 0;
         gq[i] = 0;
-        for (int k = 0; k < D; ++k) { gp[i] += Cp(i, k) * grad[k]; gq[i] += Cq(i, k) * grad[k]; }
+        for (int k = 0; k < D; ++k) {
+          gp[i] += Cp(i, k) * grad[k];
+          gq[i] += Cq(i, k) * grad[k];
+        }
       }
       // p: weights m_q rho~_p / rho~_q on P_p C_p, m_q rho~_q / rho~_p on P_q C_q; q: the mirror.
       const double wpp = mq * ratio, wpq = mq / ratio, wqq = mp / ratio, wqp = mp * ratio;
@@ -427,7 +459,8 @@ void Simulation::SPHIELD_PASS(force_pass)() {
   const auto nblocks = static_cast<std::int64_t>(pass_blocks_.size() - 1);
 #pragma omp parallel for schedule(static)
   for (std::int64_t bb = 0; bb < nblocks; ++bb) {
-    const std::uint32_t lo = pass_blocks_[static_cast<std::size_t>(bb)], hi = pass_blocks_[static_cast<std::size_t>(bb) + 1];
+    const std::uint32_t lo = pass_blocks_[static_cast<std::size_t>(bb)],
+                        hi = pass_blocks_[static_cast<std::size_t>(bb) + 1];
     for (std::uint32_t i = lo; i < hi; ++i) sums[i] = Sums{};
     Sums sink{};
     // The gradient pass's block-boundary pairs first (partner in an earlier block, ascending).

@@ -1,5 +1,8 @@
 #include "solver/materials/composite_damage.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,10 +10,7 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Dense>
-#include <fmt/format.h>
-
-#include "geometry/toml_reader.hpp"
+#include "core/toml_reader.hpp"
 
 namespace sphield::solver {
 namespace {
@@ -21,9 +21,7 @@ constexpr std::array<int, 6> kVoigtJ{0, 1, 2, 1, 2, 2};
 /// Engineering-Voigt strain vector -> symmetric tensor.
 Mat3 from_voigt_strain(const Vec6& v) {
   Mat3 e;
-  e << v(0), 0.5 * v(3), 0.5 * v(4),
-       0.5 * v(3), v(1), 0.5 * v(5),
-       0.5 * v(4), 0.5 * v(5), v(2);
+  e << v(0), 0.5 * v(3), 0.5 * v(4), 0.5 * v(3), v(1), 0.5 * v(5), 0.5 * v(4), 0.5 * v(5), v(2);
   return e;
 }
 
@@ -82,7 +80,8 @@ Mat6 orthotropic_stiffness(const OrthotropicElasticity& e) {
   const Mat6 S = orthotropic_compliance(e);
   if (!positive_definite(S)) {
     throw std::invalid_argument(
-        "orthotropic elasticity: the compliance is not positive definite (Poisson's ratios too large "
+        "orthotropic elasticity: the compliance is not positive definite (Poisson's ratios too "
+        "large "
         "for the moduli: need nu_ij^2 < E_i/E_j and det > 0)");
   }
   Mat6 C = S.inverse();
@@ -97,9 +96,7 @@ Vec6 to_voigt_stress(const Mat3& s) {
 
 Mat3 from_voigt_stress(const Vec6& v) {
   Mat3 s;
-  s << v(0), v(3), v(4),
-       v(3), v(1), v(5),
-       v(4), v(5), v(2);
+  s << v(0), v(3), v(4), v(3), v(1), v(5), v(4), v(5), v(2);
   return s;
 }
 
@@ -115,9 +112,7 @@ Vec6 to_voigt_strain(const Mat3& e) {
 Mat3 rotation_about_z(double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   Mat3 R;
-  R << c, -s, 0,
-       s, c, 0,
-       0, 0, 1;
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
   return R;
 }
 
@@ -137,19 +132,22 @@ Mat6 rotate_stiffness(const Mat6& C, const Mat3& R) {
 Mat6 laminate_stiffness(const Mat6& ply, const std::vector<double>& ply_angles_rad) {
   if (ply_angles_rad.empty()) throw std::invalid_argument("laminate_stiffness: no plies");
   // In-plane components I = (11, 22, 12) are uniform through the plies as strains, the
-  // out-of-plane ones O = (33, 13, 23) as stresses: average the mixed matrix H, [s_I; e_O] = H [e_I; s_O].
+  // out-of-plane ones O = (33, 13, 23) as stresses: average the mixed matrix H, [s_I; e_O] = H
+  // [e_I; s_O].
   const std::array<int, 3> I{0, 1, 3}, O{2, 4, 5};
   using Mat3x3 = Eigen::Matrix3d;
   auto block = [](const Mat6& C, const std::array<int, 3>& r, const std::array<int, 3>& c) {
     Mat3x3 b;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) b(i, j) = C(r[static_cast<std::size_t>(i)], c[static_cast<std::size_t>(j)]);
+      for (int j = 0; j < 3; ++j)
+        b(i, j) = C(r[static_cast<std::size_t>(i)], c[static_cast<std::size_t>(j)]);
     return b;
   };
   Mat3x3 hII = Mat3x3::Zero(), hIO = Mat3x3::Zero(), hOI = Mat3x3::Zero(), hOO = Mat3x3::Zero();
   for (double a : ply_angles_rad) {
     const Mat6 C = rotate_stiffness(ply, rotation_about_z(a));
-    const Mat3x3 cII = block(C, I, I), cIO = block(C, I, O), cOI = block(C, O, I), cOO = block(C, O, O);
+    const Mat3x3 cII = block(C, I, I), cIO = block(C, I, O), cOI = block(C, O, I),
+                 cOO = block(C, O, O);
     const Mat3x3 cOOinv = cOO.inverse();
     hII += cII - cIO * cOOinv * cOI;
     hIO += cIO * cOOinv;
@@ -157,7 +155,10 @@ Mat6 laminate_stiffness(const Mat6& ply, const std::vector<double>& ply_angles_r
     hOO += cOOinv;
   }
   const double n = static_cast<double>(ply_angles_rad.size());
-  hII /= n; hIO /= n; hOI /= n; hOO /= n;
+  hII /= n;
+  hIO /= n;
+  hOI /= n;
+  hOO /= n;
   const Mat3x3 cOO = hOO.inverse();
   const Mat3x3 cOI = -cOO * hOI;
   const Mat3x3 cIO = hIO * cOO;
@@ -178,9 +179,12 @@ Mat6 laminate_stiffness(const Mat6& ply, const std::vector<double>& ply_angles_r
 std::vector<double> ply_angles(Stacking s) {
   const double q = std::acos(-1.0) / 4.0;
   switch (s) {
-    case Stacking::unidirectional: return {0.0};
-    case Stacking::cross_ply: return {0.0, 2.0 * q};
-    case Stacking::quasi_isotropic: return {0.0, q, -q, 2.0 * q};
+    case Stacking::unidirectional:
+      return {0.0};
+    case Stacking::cross_ply:
+      return {0.0, 2.0 * q};
+    case Stacking::quasi_isotropic:
+      return {0.0, q, -q, 2.0 * q};
   }
   return {0.0};
 }
@@ -199,7 +203,8 @@ double damage_increment(const DamageKinetics& k, double s0, double s1, double dt
   if (k.shear) {
     // (|s| - S)_+ = (s - S)_+ + (-s - S)_+ for S >= 0.
     return k.tensile_rate * dt *
-           (positive_part_integral(s0, s1, k.tensile_threshold) + positive_part_integral(-s0, -s1, k.tensile_threshold));
+           (positive_part_integral(s0, s1, k.tensile_threshold) +
+            positive_part_integral(-s0, -s1, k.tensile_threshold));
   }
   return dt * (k.tensile_rate * positive_part_integral(s0, s1, k.tensile_threshold) +
                k.compressive_rate * positive_part_integral(-s0, -s1, k.compressive_threshold));
@@ -208,7 +213,8 @@ double damage_increment(const DamageKinetics& k, double s0, double s1, double dt
 double damage_rate_sensitivity(const DamageKinetics& k, double s, double omega) {
   const double inv = 1.0 / std::max(1.0 - omega, 1.0 - kMaxDamage);
   if (k.shear) {
-    if (std::abs(s) > k.tensile_threshold && k.tensile_rate > 0) return (s > 0 ? 1.0 : -1.0) * k.tensile_rate * inv;
+    if (std::abs(s) > k.tensile_threshold && k.tensile_rate > 0)
+      return (s > 0 ? 1.0 : -1.0) * k.tensile_rate * inv;
     return 0.0;
   }
   if (s > k.tensile_threshold && k.tensile_rate > 0) return k.tensile_rate * inv;
@@ -220,8 +226,8 @@ double fracture_dissipation(const Mat6& onsager, const Vec6& omega_dot) {
   return omega_dot.dot(onsager * omega_dot);
 }
 
-Mat6 onsager_matrix(double a1111, double a2222, double a3333, double a1122, double a1133, double a2233,
-                    double a1212, double a1313, double a2323) {
+Mat6 onsager_matrix(double a1111, double a2222, double a3333, double a1122, double a1133,
+                    double a2233, double a1212, double a1313, double a2323) {
   Mat6 A = Mat6::Zero();
   A(0, 0) = a1111;
   A(1, 1) = a2222;
@@ -254,26 +260,33 @@ void set_damage_vector(MaterialPoint& mp, const Vec6& w) {
 // The model
 
 CompositeDamageModel::CompositeDamageModel(CompositeDamageParams p) : params_(std::move(p)) {
-  if (!positive_definite(params_.stiffness)) throw std::invalid_argument("composite_damage: C0 is not positive definite");
+  if (!positive_definite(params_.stiffness))
+    throw std::invalid_argument("composite_damage: C0 is not positive definite");
   const Mat6& A = params_.onsager;
-  if (!A.isApprox(A.transpose(), 1e-12) || min_eigenvalue(A) < -1e-12 * std::max(A.cwiseAbs().maxCoeff(), 1e-300)) {
-    throw std::invalid_argument("composite_damage: the Onsager matrix A is not symmetric positive semi-definite");
+  if (!A.isApprox(A.transpose(), 1e-12) ||
+      min_eigenvalue(A) < -1e-12 * std::max(A.cwiseAbs().maxCoeff(), 1e-300)) {
+    throw std::invalid_argument(
+        "composite_damage: the Onsager matrix A is not symmetric positive semi-definite");
   }
   for (const auto& k : params_.kinetics) {
-    if (k.tensile_threshold < 0 || k.compressive_threshold < 0 || k.tensile_rate < 0 || k.compressive_rate < 0) {
+    if (k.tensile_threshold < 0 || k.compressive_threshold < 0 || k.tensile_rate < 0 ||
+        k.compressive_rate < 0) {
       throw std::invalid_argument("composite_damage: damage thresholds and rates must be >= 0");
     }
   }
-  if (!(params_.critical_dissipation > 0)) throw std::invalid_argument("composite_damage: critical dissipation must be > 0");
+  if (!(params_.critical_dissipation > 0))
+    throw std::invalid_argument("composite_damage: critical dissipation must be > 0");
   if (!(params_.eos.reference_density > 0) || !(params_.eos.sound_speed > 0)) {
     throw std::invalid_argument("composite_damage: EOS needs rho0 > 0 and c0 > 0");
   }
-  bulk_modulus_eos_ = params_.eos.reference_density * params_.eos.sound_speed * params_.eos.sound_speed;
+  bulk_modulus_eos_ =
+      params_.eos.reference_density * params_.eos.sound_speed * params_.eos.sound_speed;
   build_local_axes();
 }
 
 void CompositeDamageModel::set_dimension(int dimension) {
-  if (dimension != 2 && dimension != 3) throw std::invalid_argument("composite_damage: dimension must be 2 or 3");
+  if (dimension != 2 && dimension != 3)
+    throw std::invalid_argument("composite_damage: dimension must be 2 or 3");
   params_.dimension = dimension;
   build_local_axes();
 }
@@ -306,12 +319,14 @@ Vec6 CompositeDamageModel::damage_strain(const Vec6& effective, const Vec6& omeg
   const Vec6 a_omega = onsager_ * omega;
   Vec6 g;
   for (int k = 0; k < 6; ++k) {
-    g(k) = damage_rate_sensitivity(kinetics_[static_cast<std::size_t>(k)], effective(k), omega(k)) * a_omega(k);
+    g(k) = damage_rate_sensitivity(kinetics_[static_cast<std::size_t>(k)], effective(k), omega(k)) *
+           a_omega(k);
   }
   return g;
 }
 
-Vec6 CompositeDamageModel::nominal_stress(const Vec6& effective, const Vec6& omega, double pressure) const {
+Vec6 CompositeDamageModel::nominal_stress(const Vec6& effective, const Vec6& omega,
+                                          double pressure) const {
   const Vec6 total = effective + stiffness_ * damage_strain(effective, omega);
   Vec6 nominal = (Vec6::Ones() - omega).cwiseProduct(total);
   // Under compression the EOS pressure is not degraded: sigma_kk -> -p as omega_kk -> 1.
@@ -320,7 +335,8 @@ Vec6 CompositeDamageModel::nominal_stress(const Vec6& effective, const Vec6& ome
   return nominal;
 }
 
-Vec6 CompositeDamageModel::effective_stress(const Vec6& nominal, const Vec6& omega, double pressure) const {
+Vec6 CompositeDamageModel::effective_stress(const Vec6& nominal, const Vec6& omega,
+                                            double pressure) const {
   Vec6 shifted = nominal;
   const double pc = std::max(pressure, 0.0);
   for (int k = 0; k < 3; ++k) shifted(k) += omega(k) * pc;
@@ -339,7 +355,8 @@ Vec6 CompositeDamageModel::effective_stress(const Vec6& nominal, const Vec6& ome
   return eff;
 }
 
-double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp, Dissipation* dissipation) const {
+double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp,
+                                    Dissipation* dissipation) const {
   const auto& p = params_;
   const double rho1 = in.density;
   const double e1 = in.specific_internal_energy;
@@ -361,7 +378,8 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp, Diss
     const Mat3 R0 = rotation_about_z(theta0);
     const Mat3 sigma0 = mp.deviatoric_stress - mp.pressure * I;
     const Vec6 omega0 = damage_vector(mp);
-    const Vec6 eff0 = effective_stress(to_voigt_stress(R0.transpose() * sigma0 * R0), omega0, p0_eos);
+    const Vec6 eff0 =
+        effective_stress(to_voigt_stress(R0.transpose() * sigma0 * R0), omega0, p0_eos);
 
     // Objective rotation: Hughes-Winget increment of the spin; the axes follow its z part.
     const Mat3 Q = (I - 0.5 * dt * W).inverse() * (I + 0.5 * dt * W);
@@ -374,14 +392,16 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp, Diss
     const Mat3 Rh = rotation_about_z(theta0 + 0.5 * dtheta);
     const Vec6 deps = dt * to_voigt_strain(Rh.transpose() * D * Rh);
     const double k0 = bulk_modulus_eos_, rho_ref = p.eos.reference_density;
-    const double dq = (eos1.pressure - k0 * std::log(rho1 / rho_ref)) - (p0_eos - k0 * std::log(rho0_step / rho_ref));
+    const double dq = (eos1.pressure - k0 * std::log(rho1 / rho_ref)) -
+                      (p0_eos - k0 * std::log(rho0_step / rho_ref));
     Vec6 eff1 = eff_start + stiffness_ * deps;
     eff1.head<3>().array() -= dq;
 
     // Eq (15), exact for the linear effective-stress path over the step.
     Vec6 omega1 = omega0;
     for (int k = 0; k < 6; ++k) {
-      const double dw = damage_increment(kinetics_[static_cast<std::size_t>(k)], eff_start(k), eff1(k), dt);
+      const double dw =
+          damage_increment(kinetics_[static_cast<std::size_t>(k)], eff_start(k), eff1(k), dt);
       omega1(k) = std::min(omega0(k) + dw, kMaxDamage);
     }
     // Eq (12), (16).
@@ -396,7 +416,8 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp, Diss
       mp.failed = true;
     } else {
       // Eq (11) and (14) back in the simulation frame.
-      const Mat3 sigma1 = R1 * from_voigt_stress(nominal_stress(eff1, omega1, eos1.pressure)) * R1.transpose();
+      const Mat3 sigma1 =
+          R1 * from_voigt_stress(nominal_stress(eff1, omega1, eos1.pressure)) * R1.transpose();
       mp.pressure = -sigma1.trace() / 3.0;
       Mat3 S = sigma1 + mp.pressure * I;
       S = 0.5 * (S + S.transpose()).eval();
@@ -410,7 +431,8 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp, Diss
   }
   mp.density = rho1;
   mp.specific_internal_energy = e1;
-  if (p.specific_heat > 0) mp.temperature = p.reference_temperature + std::max(e1, 0.0) / p.specific_heat;
+  if (p.specific_heat > 0)
+    mp.temperature = p.reference_temperature + std::max(e1, 0.0) / p.specific_heat;
   if (dissipation) dissipation->fracture = d_f;
 
   const double rho = std::max(rho1, 1e-12);
@@ -424,13 +446,14 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp, Diss
 
 namespace {
 
-using geometry::QuantityKind;
-using geometry::TableReader;
+using core::QuantityKind;
+using core::TableReader;
 
-const toml::table& required_section(const toml::table& root, const std::filesystem::path& file, const char* name,
-                                    const char* keys) {
+const toml::table& required_section(const toml::table& root, const std::filesystem::path& file,
+                                    const char* name, const char* keys) {
   const auto* t = root[name].as_table();
-  if (!t) TableReader(root, file, "").fail(name, fmt::format("missing section [{}] ({})", name, keys));
+  if (!t)
+    TableReader(root, file, "").fail(name, fmt::format("missing section [{}] ({})", name, keys));
   return *t;
 }
 
@@ -445,7 +468,8 @@ double positive(TableReader& r, const std::string& key, QuantityKind kind) {
   return v;
 }
 
-double non_negative(TableReader& r, const std::string& key, QuantityKind kind, std::optional<double> def = {}) {
+double non_negative(TableReader& r, const std::string& key, QuantityKind kind,
+                    std::optional<double> def = {}) {
   const double v = r.quantity(key, kind, def);
   r.require_non_negative(key, v);
   return v;
@@ -453,13 +477,17 @@ double non_negative(TableReader& r, const std::string& key, QuantityKind kind, s
 
 }  // namespace
 
-CompositeDamageParams read_composite_damage_params(const toml::table& root, const std::filesystem::path& file,
-                                                   const MieGruneisen& eos, double layup_angle_rad) {
+CompositeDamageParams read_composite_damage_params(const toml::table& root,
+                                                   const std::filesystem::path& file,
+                                                   const MieGruneisen& eos,
+                                                   double layup_angle_rad) {
   CompositeDamageParams p;
   p.eos = eos;
   p.layup_angle = layup_angle_rad;
   {
-    TableReader r(required_section(root, file, "elastic", "ply moduli E1..E3, G12..G23, nu12..nu23"), file, "elastic");
+    TableReader r(
+        required_section(root, file, "elastic", "ply moduli E1..E3, G12..G23, nu12..nu23"), file,
+        "elastic");
     auto& e = p.ply;
     e.young_1 = positive(r, "young_modulus_1", QuantityKind::pressure);
     e.young_2 = positive(r, "young_modulus_2", QuantityKind::pressure);
@@ -476,7 +504,8 @@ CompositeDamageParams read_composite_damage_params(const toml::table& root, cons
     allow_text(r);
     r.finish();
     if (!positive_definite(orthotropic_compliance(e))) {
-      r.fail("poisson_ratio_23", "the ply constants are not positive definite (need nu_ij^2 < E_i/E_j and det > 0)");
+      r.fail("poisson_ratio_23",
+             "the ply constants are not positive definite (need nu_ij^2 < E_i/E_j and det > 0)");
     }
   }
   {
@@ -490,7 +519,8 @@ CompositeDamageParams read_composite_damage_params(const toml::table& root, cons
   }
   p.stiffness = laminate_stiffness(orthotropic_stiffness(p.ply), ply_angles(p.stacking));
   {
-    TableReader r(required_section(root, file, "strength", "ply strengths Xt, Xc, Yt, Yc, Zt, Zc, S12, S13, S23"),
+    TableReader r(required_section(root, file, "strength",
+                                   "ply strengths Xt, Xc, Yt, Yc, Zt, Zc, S12, S13, S23"),
                   file, "strength");
     auto& s = p.strengths;
     s.tensile_1 = positive(r, "tensile_strength_1", QuantityKind::pressure);
@@ -506,21 +536,28 @@ CompositeDamageParams read_composite_damage_params(const toml::table& root, cons
     r.finish();
   }
   {
-    TableReader r(required_section(root, file, "damage", "eq (15) thresholds and rates per laminate axis"), file,
-                  "damage");
+    TableReader r(
+        required_section(root, file, "damage", "eq (15) thresholds and rates per laminate axis"),
+        file, "damage");
     for (int a = 1; a <= 3; ++a) {
       auto& k = p.kinetics[static_cast<std::size_t>(a - 1)];
-      k.tensile_threshold = non_negative(r, fmt::format("tensile_threshold_{}", a), QuantityKind::pressure);
-      k.compressive_threshold = non_negative(r, fmt::format("compressive_threshold_{}", a), QuantityKind::pressure);
-      k.tensile_rate = non_negative(r, fmt::format("tensile_rate_{}", a), QuantityKind::inverse_pressure_time);
-      k.compressive_rate = non_negative(r, fmt::format("compressive_rate_{}", a), QuantityKind::inverse_pressure_time);
+      k.tensile_threshold =
+          non_negative(r, fmt::format("tensile_threshold_{}", a), QuantityKind::pressure);
+      k.compressive_threshold =
+          non_negative(r, fmt::format("compressive_threshold_{}", a), QuantityKind::pressure);
+      k.tensile_rate =
+          non_negative(r, fmt::format("tensile_rate_{}", a), QuantityKind::inverse_pressure_time);
+      k.compressive_rate = non_negative(r, fmt::format("compressive_rate_{}", a),
+                                        QuantityKind::inverse_pressure_time);
     }
     const char* planes[] = {"12", "13", "23"};
     for (int s = 0; s < 3; ++s) {
       auto& k = p.kinetics[static_cast<std::size_t>(3 + s)];
       k.shear = true;
-      k.tensile_threshold = non_negative(r, fmt::format("shear_threshold_{}", planes[s]), QuantityKind::pressure);
-      k.tensile_rate = non_negative(r, fmt::format("shear_rate_{}", planes[s]), QuantityKind::inverse_pressure_time);
+      k.tensile_threshold =
+          non_negative(r, fmt::format("shear_threshold_{}", planes[s]), QuantityKind::pressure);
+      k.tensile_rate = non_negative(r, fmt::format("shear_rate_{}", planes[s]),
+                                    QuantityKind::inverse_pressure_time);
       k.compressive_threshold = k.tensile_threshold;
       k.compressive_rate = k.tensile_rate;
     }
@@ -528,23 +565,28 @@ CompositeDamageParams read_composite_damage_params(const toml::table& root, cons
     r.finish();
   }
   {
-    TableReader r(required_section(root, file, "dissipation", "Onsager matrix onsager_1111 ... onsager_2323"), file,
-                  "dissipation");
+    TableReader r(
+        required_section(root, file, "dissipation", "Onsager matrix onsager_1111 ... onsager_2323"),
+        file, "dissipation");
     const auto v = QuantityKind::viscosity;
-    const double a1111 = non_negative(r, "onsager_1111", v), a2222 = non_negative(r, "onsager_2222", v),
+    const double a1111 = non_negative(r, "onsager_1111", v),
+                 a2222 = non_negative(r, "onsager_2222", v),
                  a3333 = non_negative(r, "onsager_3333", v);
-    const double a1122 = r.quantity("onsager_1122", v, 0.0), a1133 = r.quantity("onsager_1133", v, 0.0),
+    const double a1122 = r.quantity("onsager_1122", v, 0.0),
+                 a1133 = r.quantity("onsager_1133", v, 0.0),
                  a2233 = r.quantity("onsager_2233", v, 0.0);
-    const double a1212 = non_negative(r, "onsager_1212", v), a1313 = non_negative(r, "onsager_1313", v),
+    const double a1212 = non_negative(r, "onsager_1212", v),
+                 a1313 = non_negative(r, "onsager_1313", v),
                  a2323 = non_negative(r, "onsager_2323", v);
     allow_text(r);
     r.finish();
     p.onsager = onsager_matrix(a1111, a2222, a3333, a1122, a1133, a2233, a1212, a1313, a2323);
     const double scale = std::max(p.onsager.cwiseAbs().maxCoeff(), 1e-300);
     if (min_eigenvalue(p.onsager) < -1e-12 * scale) {
-      r.fail("onsager_1122", fmt::format("the Onsager matrix A is not positive semi-definite (smallest eigenvalue "
-                                         "{:.4g} Pa*s): d_F of eq (12) could be negative",
-                                         min_eigenvalue(p.onsager)));
+      r.fail("onsager_1122",
+             fmt::format("the Onsager matrix A is not positive semi-definite (smallest eigenvalue "
+                         "{:.4g} Pa*s): d_F of eq (12) could be negative",
+                         min_eigenvalue(p.onsager)));
     }
   }
   {
@@ -554,7 +596,8 @@ CompositeDamageParams read_composite_damage_params(const toml::table& root, cons
     r.finish();
   }
   {
-    TableReader r(required_section(root, file, "thermal", "specific_heat, thermal_conductivity"), file, "thermal");
+    TableReader r(required_section(root, file, "thermal", "specific_heat, thermal_conductivity"),
+                  file, "thermal");
     p.specific_heat = positive(r, "specific_heat", QuantityKind::specific_heat);
     p.thermal_conductivity = non_negative(r, "thermal_conductivity", QuantityKind::conductivity);
     p.reference_temperature = r.quantity("reference_temperature", QuantityKind::temperature, 293.0);

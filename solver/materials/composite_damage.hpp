@@ -57,7 +57,8 @@
 //           (compression active), sign(tau) B_s/(1-omega_k) (shear active), 0 otherwise,
 //       acts only while a damage component grows; the calibration keeps it <= 5 % of strength.
 //  (15) damage kinetics per component k, with the effective stress s = sigma_hat_k
-//       (= sigma_k/(1 - omega_k) of the seed, without the eq (14) term, which depends on omega_dot):
+//       (= sigma_k/(1 - omega_k) of the seed, without the eq (14) term, which depends on
+//       omega_dot):
 //           omega_dot_k = B_t (s - sigma_t)_+ + B_c (-sigma_c - s)_+          normal components
 //           omega_dot_k = B_s (|s| - S)_+                                     shear components
 //       Damage only grows; it is capped at kMaxDamage.
@@ -85,11 +86,13 @@
 // expansion is in the Grueneisen term only; no delamination as a separate mode (the 3 and 13/23
 // components carry it); the elastic energy stored in e adds Gamma0 rho0 e to Q (< 1 % of the
 // fibre strength at failure).
+#include <toml++/toml.h>
+
+#include <Eigen/Core>
 #include <array>
 #include <filesystem>
 #include <vector>
-#include <Eigen/Core>
-#include <toml++/toml.h>
+
 #include "solver/materials/material_point.hpp"
 #include "solver/materials/mie_gruneisen.hpp"
 
@@ -148,8 +151,9 @@ struct DamageKinetics {
 [[nodiscard]] double fracture_dissipation(const Mat6& onsager, const Vec6& omega_dot);
 /// Onsager matrix from the seed's tensor components (Pa s): normal couplings and the shear
 /// terms, d_F = sum A_iijj w_i w_j + 2 A1212 w12^2 + 2 A1313 w13^2 + 2 A2323 w23^2.
-[[nodiscard]] Mat6 onsager_matrix(double a1111, double a2222, double a3333, double a1122, double a1133,
-                                  double a2233, double a1212, double a1313, double a2323);
+[[nodiscard]] Mat6 onsager_matrix(double a1111, double a2222, double a3333, double a1122,
+                                  double a1133, double a2233, double a1212, double a1313,
+                                  double a2323);
 
 enum class Stacking { unidirectional, cross_ply, quasi_isotropic };
 /// Ply angles of a stacking (rad): {0}, {0, 90 deg}, {0, 45, -45, 90 deg}.
@@ -165,18 +169,18 @@ struct LaminaStrengths {
 
 struct CompositeDamageParams {
   MieGruneisen eos;
-  OrthotropicElasticity ply;            // ply constants (laminate axes)
+  OrthotropicElasticity ply;  // ply constants (laminate axes)
   Stacking stacking = Stacking::unidirectional;
-  Mat6 stiffness = Mat6::Zero();        // C0 of the equivalent medium, laminate axes (Pa)
+  Mat6 stiffness = Mat6::Zero();             // C0 of the equivalent medium, laminate axes (Pa)
   std::array<DamageKinetics, 6> kinetics{};  // per Voigt component, laminate axes
-  Mat6 onsager = Mat6::Zero();          // A (Pa s), laminate axes
-  double critical_dissipation = 0;      // D*^C (J/kg)
-  double specific_heat = 0;             // J/kg/K
-  double thermal_conductivity = 0;      // W/m/K
-  double reference_temperature = 293;   // K (T = T_ref + e/c)
-  double layup_angle = 0;               // rad, about z (see the axes above)
-  int dimension = 2;                    // 2 (planar, axisymmetric) or 3
-  LaminaStrengths strengths;            // ply strengths (calibration input, not used by update)
+  Mat6 onsager = Mat6::Zero();               // A (Pa s), laminate axes
+  double critical_dissipation = 0;           // D*^C (J/kg)
+  double specific_heat = 0;                  // J/kg/K
+  double thermal_conductivity = 0;           // W/m/K
+  double reference_temperature = 293;        // K (T = T_ref + e/c)
+  double layup_angle = 0;                    // rad, about z (see the axes above)
+  int dimension = 2;                         // 2 (planar, axisymmetric) or 3
+  LaminaStrengths strengths;  // ply strengths (calibration input, not used by update)
 };
 
 /// Reads [elastic], [laminate], [strength], [damage], [dissipation], [failure], [thermal] of a
@@ -212,9 +216,11 @@ class CompositeDamageModel {
   [[nodiscard]] double eos_excess(double rho, double e) const;
   /// Effective stress (local axes, Voigt) from the nominal one, inverting eq (11) and (14);
   /// pressure = p_MG of the same state.
-  [[nodiscard]] Vec6 effective_stress(const Vec6& nominal, const Vec6& omega, double pressure) const;
+  [[nodiscard]] Vec6 effective_stress(const Vec6& nominal, const Vec6& omega,
+                                      double pressure) const;
   /// Nominal stress (local axes, Voigt) of eq (11) and (14) from the effective one.
-  [[nodiscard]] Vec6 nominal_stress(const Vec6& effective, const Vec6& omega, double pressure) const;
+  [[nodiscard]] Vec6 nominal_stress(const Vec6& effective, const Vec6& omega,
+                                    double pressure) const;
 
  private:
   void build_local_axes();

@@ -9,10 +9,13 @@ Mat3 jaumann_elastic_trial(const Mat3& S, const Mat3& L, double shear_modulus, d
   // Written out on the six components of the symmetric S (every particle, every step): with
   // D = (L + L^T)/2, W = (L - L^T)/2 and S symmetric, W S - S W = W S + (W S)^T is symmetric,
   // so the update keeps S exactly symmetric; its trace is removed against round-off drift.
-  const double w01 = 0.5 * (L(0, 1) - L(1, 0)), w02 = 0.5 * (L(0, 2) - L(2, 0)), w12 = 0.5 * (L(1, 2) - L(2, 1));
-  const double s00 = S(0, 0), s11 = S(1, 1), s22 = S(2, 2), s01 = S(0, 1), s02 = S(0, 2), s12 = S(1, 2);
+  const double w01 = 0.5 * (L(0, 1) - L(1, 0)), w02 = 0.5 * (L(0, 2) - L(2, 0)),
+               w12 = 0.5 * (L(1, 2) - L(2, 1));
+  const double s00 = S(0, 0), s11 = S(1, 1), s22 = S(2, 2), s01 = S(0, 1), s02 = S(0, 2),
+               s12 = S(1, 2);
   // (W S)_ab = sum_k W_ak S_kb with W_10 = -w01, W_20 = -w02, W_21 = -w12.
-  const double ws00 = w01 * s01 + w02 * s02, ws11 = -w01 * s01 + w12 * s12, ws22 = -w02 * s02 - w12 * s12;
+  const double ws00 = w01 * s01 + w02 * s02, ws11 = -w01 * s01 + w12 * s12,
+               ws22 = -w02 * s02 - w12 * s12;
   const double ws01 = w01 * s11 + w02 * s12, ws10 = -w01 * s00 + w12 * s02;
   const double ws02 = w01 * s12 + w02 * s22, ws20 = -w02 * s00 - w12 * s01;
   const double ws12 = -w01 * s02 + w12 * s22, ws21 = -w02 * s01 - w12 * s11;
@@ -43,7 +46,8 @@ double radial_return(Mat3& S, double yield_stress, double shear_modulus) {
   return shear_modulus > 0 ? (j2 - yield_stress) / (3.0 * shear_modulus) : 0.0;
 }
 
-double ElasticPlasticModel::update(const StepInput& in, MaterialPoint& mp, Dissipation* dissipation) const {
+double ElasticPlasticModel::update(const StepInput& in, MaterialPoint& mp,
+                                   Dissipation* dissipation) const {
   const auto& p = params_;
   mp.density = in.density;
   mp.specific_internal_energy = in.specific_internal_energy;
@@ -54,7 +58,8 @@ double ElasticPlasticModel::update(const StepInput& in, MaterialPoint& mp, Dissi
   if (mp.failed || p.shear_modulus <= 0) {
     mp.deviatoric_stress.setZero();
   } else {
-    mp.deviatoric_stress = jaumann_elastic_trial(mp.deviatoric_stress, in.velocity_gradient, p.shear_modulus, in.dt);
+    mp.deviatoric_stress =
+        jaumann_elastic_trial(mp.deviatoric_stress, in.velocity_gradient, p.shear_modulus, in.dt);
     const double deps = radial_return(mp.deviatoric_stress, p.yield_stress, p.shear_modulus);
     mp.plastic_strain += deps;
     if (dissipation && in.dt > 0) dissipation->mechanical = p.yield_stress * deps / in.dt;
@@ -66,7 +71,8 @@ double ElasticPlasticModel::update(const StepInput& in, MaterialPoint& mp, Dissi
     mp.pressure = std::max(mp.pressure, 0.0);
   }
   const double g = mp.failed ? 0.0 : p.shear_modulus;
-  return std::sqrt(eos.sound_speed * eos.sound_speed + 4.0 * g / (3.0 * std::max(in.density, 1e-12)));
+  return std::sqrt(eos.sound_speed * eos.sound_speed +
+                   4.0 * g / (3.0 * std::max(in.density, 1e-12)));
 }
 
 }  // namespace sphield::solver

@@ -26,9 +26,9 @@ struct IdealGas {
 struct ElasticPlasticParams {
   MieGruneisen eos;
   std::optional<IdealGas> ideal_gas;  // replaces eos when set
-  double shear_modulus = 0;    // G (Pa); 0 = fluid
-  double yield_stress = 0;     // Y (Pa)
-  double tension_cutoff = 0;   // p_cut (Pa, > 0); 0 = no tension limit
+  double shear_modulus = 0;           // G (Pa); 0 = fluid
+  double yield_stress = 0;            // Y (Pa)
+  double tension_cutoff = 0;          // p_cut (Pa, > 0); 0 = no tension limit
 };
 
 class ElasticPlasticModel {
@@ -47,7 +47,8 @@ class ElasticPlasticModel {
 };
 
 /// Jaumann update of a deviatoric stress: S + dt (2 G D' + W S - S W), for all models.
-[[nodiscard]] Mat3 jaumann_elastic_trial(const Mat3& S, const Mat3& L, double shear_modulus, double dt);
+[[nodiscard]] Mat3 jaumann_elastic_trial(const Mat3& S, const Mat3& L, double shear_modulus,
+                                         double dt);
 /// Radial return of the symmetric S onto sqrt(3/2 S:S) <= Y; returns the equivalent plastic
 /// strain increment.
 double radial_return(Mat3& S, double yield_stress, double shear_modulus);

@@ -1,20 +1,21 @@
 #include "solver/materials/material_library.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include "geometry/toml_reader.hpp"
+#include "core/toml_reader.hpp"
 
 namespace sphield::solver {
 namespace {
 
-using geometry::QuantityKind;
-using geometry::TableReader;
+using core::QuantityKind;
+using core::TableReader;
 
-ElasticPlasticParams read_elastic_plastic(const toml::table& root, const std::filesystem::path& file,
+ElasticPlasticParams read_elastic_plastic(const toml::table& root,
+                                          const std::filesystem::path& file,
                                           const MieGruneisen& eos, bool hydro) {
   ElasticPlasticParams p;
   p.eos = eos;
@@ -52,25 +53,30 @@ ElasticPlasticParams read_elastic_plastic(const toml::table& root, const std::fi
 }
 
 /// Unknown top-level sections are errors: the sections each model (as declared in the file) reads.
-void check_sections(const toml::table& root, const std::filesystem::path& file, const std::string& model) {
+void check_sections(const toml::table& root, const std::filesystem::path& file,
+                    const std::string& model) {
   std::vector<std::string> known = {"material", "eos"};
   if (model == "hydro" || model == "elastic_plastic" || model == "metal_damage") {
-    known.insert(known.end(), {"elastic", "plastic", "failure", "viscoplastic", "damage", "thermal"});
+    known.insert(known.end(),
+                 {"elastic", "plastic", "failure", "viscoplastic", "damage", "thermal"});
   } else {
-    known.insert(known.end(), {"elastic", "laminate", "strength", "damage", "dissipation", "failure", "thermal"});
+    known.insert(known.end(), {"elastic", "laminate", "strength", "damage", "dissipation",
+                               "failure", "thermal"});
   }
   for (const auto& [key, node] : root) {
     const std::string name(key.str());
     if (std::find(known.begin(), known.end(), name) != known.end()) continue;
     std::string list;
     for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    TableReader(root, file, "").fail(name, fmt::format("unknown section for model \"{}\" (known: {})", model, list));
+    TableReader(root, file, "")
+        .fail(name, fmt::format("unknown section for model \"{}\" (known: {})", model, list));
   }
 }
 
 }  // namespace
 
-MieGruneisen read_mie_gruneisen(const toml::table& root, const std::filesystem::path& file, double density) {
+MieGruneisen read_mie_gruneisen(const toml::table& root, const std::filesystem::path& file,
+                                double density) {
   const auto* t = root["eos"].as_table();
   if (!t) TableReader(root, file, "").fail("eos", "missing section [eos]");
   TableReader r(*t, file, "eos");
@@ -93,15 +99,17 @@ Material load_material(const std::filesystem::path& materials_dir, const std::st
                        const MaterialOptions& options) {
   const auto file = materials_dir / (name + ".toml");
   if (!std::filesystem::exists(file)) {
-    throw geometry::InputError(fmt::format("{}: material '{}' not found (no such file)", file.string(), name));
+    throw core::InputError(
+        fmt::format("{}: material '{}' not found (no such file)", file.string(), name));
   }
-  const toml::table root = geometry::parse_toml_file(file);
+  const toml::table root = core::parse_toml_file(file);
   const auto* mt = root["material"].as_table();
   if (!mt) TableReader(root, file, "").fail("material", "missing section [material]");
   TableReader r(*mt, file, "material");
   Material m;
   m.name = r.string("name", name);
-  m.model_name = r.choice("model", {"hydro", "elastic_plastic", "metal_damage", "composite_damage"});
+  m.model_name =
+      r.choice("model", {"hydro", "elastic_plastic", "metal_damage", "composite_damage"});
   m.density = r.quantity("density", QuantityKind::density);
   r.require_positive("density", m.density);
   r.allow("source");
@@ -109,11 +117,14 @@ Material load_material(const std::filesystem::path& materials_dir, const std::st
   r.allow("description");
   r.finish();
   check_sections(root, file, m.model_name);
-  if (m.model_name == "metal_damage" && !options.metal_model_override.empty() && options.metal_model_override != "auto") {
+  if (m.model_name == "metal_damage" && !options.metal_model_override.empty() &&
+      options.metal_model_override != "auto") {
     m.model_name = options.metal_model_override;
   }
-  if (const auto* et = root["eos"].as_table(); et && (*et)["type"].value_or(std::string()) == "ideal_gas") {
-    if (m.model_name != "hydro") TableReader(*et, file, "eos").fail("type", "ideal_gas needs [material] model = \"hydro\"");
+  if (const auto* et = root["eos"].as_table();
+      et && (*et)["type"].value_or(std::string()) == "ideal_gas") {
+    if (m.model_name != "hydro")
+      TableReader(*et, file, "eos").fail("type", "ideal_gas needs [material] model = \"hydro\"");
     TableReader er(*et, file, "eos");
     er.choice("type", {"ideal_gas"});
     er.allow("source");
@@ -131,7 +142,8 @@ Material load_material(const std::filesystem::path& materials_dir, const std::st
   } else if (m.model_name == "metal_damage") {
     m.model = MetalDamageModel(read_metal_damage_params(root, file, eos));
   } else {
-    m.model = CompositeDamageModel(read_composite_damage_params(root, file, eos, options.layup_angle_rad));
+    m.model = CompositeDamageModel(
+        read_composite_damage_params(root, file, eos, options.layup_angle_rad));
   }
   return m;
 }

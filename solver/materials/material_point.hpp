@@ -26,14 +26,14 @@ struct MaterialPoint {
   double temperature = 293.0;             // T (K)
   double plastic_strain = 0;              // equivalent plastic strain (-)
   // Metals, seed eqs (1)-(8)
-  double volume_damage = 0;               // omega in [0, 1)
-  double shear_damage = 0;                // alpha in [0, 1)
-  double specific_dissipation = 0;        // D = int (d_M + d_F + d_T)/rho dt (J/kg), eq (8)/(16)
+  double volume_damage = 0;         // omega in [0, 1)
+  double shear_damage = 0;          // alpha in [0, 1)
+  double specific_dissipation = 0;  // D = int (d_M + d_F + d_T)/rho dt (J/kg), eq (8)/(16)
   // Composites, seed eqs (9)-(16): damage tensor in the material axes
   double damage_x = 0, damage_y = 0, damage_xy = 0;   // 2-D (and 3-D: 1, 2, 12)
   double damage_z = 0, damage_xz = 0, damage_yz = 0;  // 3-D only
-  double material_axis_angle = 0;         // in-plane fibre angle (rad), rotated by the spin
-  bool failed = false;                    // failure criterion reached: no tension, no shear
+  double material_axis_angle = 0;  // in-plane fibre angle (rad), rotated by the spin
+  bool failed = false;             // failure criterion reached: no tension, no shear
 };
 
 struct StepInput {

@@ -5,19 +5,21 @@
 #include <cmath>
 #include <optional>
 
-#include "geometry/toml_reader.hpp"
+#include "core/toml_reader.hpp"
 #include "solver/materials/elastic_plastic.hpp"
 
 namespace sphield::solver {
 namespace {
 
-using geometry::QuantityKind;
-using geometry::TableReader;
+using core::QuantityKind;
+using core::TableReader;
 
 const toml::table& required_section(const toml::table& root, const std::filesystem::path& file,
                                     const char* name, const char* keys) {
   const auto* t = root[name].as_table();
-  if (!t) TableReader(root, file, "").fail(name, std::string("missing section [") + name + "] (" + keys + ")");
+  if (!t)
+    TableReader(root, file, "")
+        .fail(name, std::string("missing section [") + name + "] (" + keys + ")");
   return *t;
 }
 
@@ -50,14 +52,17 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
 
   // (a) elastic predictor, Jaumann rate (eq 2 without the damage strain).
   const bool carries_shear = !x.failed && mu0 > 0;
-  const Mat3 trial = carries_shear ? jaumann_elastic_trial(x.stress, load.velocity_gradient, mu0, h) : Mat3::Zero();
+  const Mat3 trial = carries_shear ? jaumann_elastic_trial(x.stress, load.velocity_gradient, mu0, h)
+                                   : Mat3::Zero();
 
   // (b) volume damage, eq (4), backward Euler coupled to p(omega) of eq (1).
   const auto mean_stress = [&](double w) {
     const double s = -porous_pressure(p.eos, rho, e, w).pressure;
     return x.failed ? std::min(s, 0.0) : s;  // a failed particle carries no tension
   };
-  const auto omega_rate = [&](double w) { return volume_damage_rate(w, x.alpha, mean_stress(w), p); };
+  const auto omega_rate = [&](double w) {
+    return volume_damage_rate(w, x.alpha, mean_stress(w), p);
+  };
   const auto omega1 = backward_euler_step(x.omega, h, omega_rate, 0.0, kMetalMaxDamage, dmax);
   if (!omega1) return std::nullopt;
   y.omega = *omega1;
@@ -73,7 +78,8 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
     const auto stress_norms = [&](double a, double& su_vp) {
       const double intact = (1.0 - y.omega) * (1.0 - a);
       su_vp = viscoplastic_return(su_trial, p.yield_stress * intact, p.viscosity * intact, mu0, h);
-      const double damage_strain = p.shear_damage_dissipation * p.shear_rate * (a - x.alpha) / intact;
+      const double damage_strain =
+          p.shear_damage_dissipation * p.shear_rate * (a - x.alpha) / intact;
       return std::max(0.0, su_vp - 2.0 * mu0 * damage_strain);
     };
     const auto alpha_rate = [&](double a) {
@@ -96,11 +102,13 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
   // (e) temperature, eq (6): thermoelastic coupling, dissipation sources, conduction.
   const double d_omega = y.omega - x.omega, d_alpha = y.alpha - x.alpha;
   y.fracture = h > 0 ? (p.volume_damage_dissipation * d_omega * d_omega +
-                        p.shear_damage_dissipation * d_alpha * d_alpha) / h
+                        p.shear_damage_dissipation * d_alpha * d_alpha) /
+                           h
                      : 0.0;
   const double rho_c = rho * p.specific_heat;
   const double t0 = std::max(x.temperature, 1.0);
-  double t1 = t0 * std::exp(std::clamp(p.volume_expansion * (y.pressure - x.pressure) / rho_c, -50.0, 50.0));
+  double t1 = t0 * std::exp(std::clamp(p.volume_expansion * (y.pressure - x.pressure) / rho_c,
+                                       -50.0, 50.0));
   t1 += (y.mechanical + y.fracture) / rho_c + load.conduction_heating * h / p.specific_heat;
   y.temperature = std::max(t1, 1.0);  // floor: an over-large conduction step cannot make T <= 0
 
@@ -119,9 +127,12 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
 
 // ---- eq (4), psi, eq (1), eq (3) -------------------------------------------------------------
 
-double volume_damage_nucleation(double omega, double alpha, double mean_stress, const MetalDamageParams& p) {
+double volume_damage_nucleation(double omega, double alpha, double mean_stress,
+                                const MetalDamageParams& p) {
   const double effective = mean_stress / ((1.0 - omega) * (1.0 - alpha));
-  return effective > p.nucleation_threshold ? p.nucleation_rate * (effective - p.nucleation_threshold) : 0.0;
+  return effective > p.nucleation_threshold
+             ? p.nucleation_rate * (effective - p.nucleation_threshold)
+             : 0.0;
 }
 
 double volume_damage_growth(double omega, double mean_stress, const MetalDamageParams& p) {
@@ -133,11 +144,14 @@ double volume_damage_growth(double omega, double mean_stress, const MetalDamageP
 double volume_damage_collapse(double omega, double mean_stress, const MetalDamageParams& p) {
   if (omega <= 0.0) return 0.0;
   const double sigma_minus = (2.0 / 3.0) * p.yield_stress * std::log(omega);
-  return mean_stress < sigma_minus ? omega * (mean_stress - sigma_minus) / (4.0 * p.viscosity) : 0.0;
+  return mean_stress < sigma_minus ? omega * (mean_stress - sigma_minus) / (4.0 * p.viscosity)
+                                   : 0.0;
 }
 
-double volume_damage_rate(double omega, double alpha, double mean_stress, const MetalDamageParams& p) {
-  return volume_damage_nucleation(omega, alpha, mean_stress, p) + volume_damage_growth(omega, mean_stress, p) +
+double volume_damage_rate(double omega, double alpha, double mean_stress,
+                          const MetalDamageParams& p) {
+  return volume_damage_nucleation(omega, alpha, mean_stress, p) +
+         volume_damage_growth(omega, mean_stress, p) +
          volume_damage_collapse(omega, mean_stress, p);
 }
 
@@ -146,14 +160,15 @@ double shear_damage_rate(double omega, double alpha, double su, const MetalDamag
   return effective > p.shear_threshold ? p.shear_rate * (effective - p.shear_threshold) : 0.0;
 }
 
-MieGruneisen::State porous_pressure(const MieGruneisen& eos, double density, double specific_internal_energy,
-                                    double omega) {
+MieGruneisen::State porous_pressure(const MieGruneisen& eos, double density,
+                                    double specific_internal_energy, double omega) {
   const double intact = 1.0 - omega;
   const auto solid = eos.evaluate(density / intact, specific_internal_energy);
   return {intact * solid.pressure, solid.sound_speed};
 }
 
-double viscoplastic_return(double su_trial, double yield_stress, double viscosity, double shear_modulus, double h) {
+double viscoplastic_return(double su_trial, double yield_stress, double viscosity,
+                           double shear_modulus, double h) {
   const double k = kSqrtTwoThirds * std::max(yield_stress, 0.0);
   if (su_trial <= k) return su_trial;
   if (viscosity <= 0.0) return k;
@@ -163,7 +178,8 @@ double viscoplastic_return(double su_trial, double yield_stress, double viscosit
 
 // ---- the model --------------------------------------------------------------------------------
 
-double MetalDamageModel::update(const StepInput& in, MaterialPoint& mp, Dissipation* dissipation) const {
+double MetalDamageModel::update(const StepInput& in, MaterialPoint& mp,
+                                Dissipation* dissipation) const {
   const auto& p = params_;
   const double dt = std::max(in.dt, 0.0);
   const double rho_start = mp.density > 0 ? mp.density : in.density;
@@ -190,8 +206,8 @@ double MetalDamageModel::update(const StepInput& in, MaterialPoint& mp, Dissipat
     h = std::min(h, dt - t);
     const double f = (t + h >= dt) ? 1.0 : (t + h) / dt;
     const SubStepLoad load{in.velocity_gradient, rho_start + f * (in.density - rho_start),
-                           e_start + f * (in.specific_internal_energy - e_start), in.conduction_heating,
-                           in.temperature_gradient_sq};
+                           e_start + f * (in.specific_internal_energy - e_start),
+                           in.conduction_heating, in.temperature_gradient_sq};
     auto y = advance_substep(p, x, h, load, kMetalDamageIncrement);
     if (!y) {
       if (h > dt * 1e-9) {
@@ -232,7 +248,8 @@ double MetalDamageModel::update(const StepInput& in, MaterialPoint& mp, Dissipat
 
 // ---- reader -----------------------------------------------------------------------------------
 
-MetalDamageParams read_metal_damage_params(const toml::table& root, const std::filesystem::path& file,
+MetalDamageParams read_metal_damage_params(const toml::table& root,
+                                           const std::filesystem::path& file,
                                            const MieGruneisen& eos) {
   MetalDamageParams p;
   p.eos = eos;
@@ -261,10 +278,11 @@ MetalDamageParams read_metal_damage_params(const toml::table& root, const std::f
     r.finish();
   }
   {
-    TableReader r(required_section(root, file, "damage",
-                                   "nucleation_threshold, nucleation_rate, shear_threshold, shear_rate, "
-                                   "volume_damage_dissipation, shear_damage_dissipation"),
-                  file, "damage");
+    TableReader r(
+        required_section(root, file, "damage",
+                         "nucleation_threshold, nucleation_rate, shear_threshold, shear_rate, "
+                         "volume_damage_dissipation, shear_damage_dissipation"),
+        file, "damage");
     p.nucleation_threshold = r.quantity("nucleation_threshold", QuantityKind::pressure);
     r.require_positive("nucleation_threshold", p.nucleation_threshold);
     p.nucleation_rate = r.quantity("nucleation_rate", QuantityKind::inverse_pressure_time);
@@ -282,7 +300,8 @@ MetalDamageParams read_metal_damage_params(const toml::table& root, const std::f
     r.finish();
   }
   {
-    TableReader r(required_section(root, file, "thermal", "specific_heat, thermal_conductivity, volume_expansion"),
+    TableReader r(required_section(root, file, "thermal",
+                                   "specific_heat, thermal_conductivity, volume_expansion"),
                   file, "thermal");
     p.specific_heat = r.quantity("specific_heat", QuantityKind::specific_heat);
     r.require_positive("specific_heat", p.specific_heat);

@@ -59,11 +59,13 @@
 // Limits: no strain hardening or thermal softening of Y (not in the seed); T does not see the
 // artificial-viscosity shock heating (eq (6) has no such term), only the thermoelastic part.
 // Units SI: Pa, Pa*s, 1/(Pa*s), J/kg/K, W/m/K, 1/K, J/kg.
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
-#include <toml++/toml.h>
+
 #include "solver/materials/material_point.hpp"
 #include "solver/materials/mie_gruneisen.hpp"
 
@@ -93,7 +95,7 @@ struct MetalDamageParams {
 
 /// Reads [elastic], [plastic], [viscoplastic], [damage], [thermal], [failure] of a material file
 /// strictly (unknown keys are errors; [failure].tension_cutoff, the elastic_plastic model's key,
-/// is accepted and ignored). Throws geometry::InputError naming file, key and line.
+/// is accepted and ignored). Throws core::InputError naming file, key and line.
 [[nodiscard]] MetalDamageParams read_metal_damage_params(const toml::table& root,
                                                          const std::filesystem::path& file,
                                                          const MieGruneisen& eos);
@@ -104,14 +106,18 @@ struct MetalDamageParams {
 [[nodiscard]] double volume_damage_nucleation(double omega, double alpha, double mean_stress,
                                               const MetalDamageParams& p);
 /// Eq (4), second term: omega (sigma - sigma+)/(4 eta0) for sigma > sigma+ = -(2/3) Y0 ln omega.
-[[nodiscard]] double volume_damage_growth(double omega, double mean_stress, const MetalDamageParams& p);
-/// Eq (4), third term: omega (sigma - sigma-)/(4 eta0) (< 0) for sigma < sigma- = (2/3) Y0 ln omega.
-[[nodiscard]] double volume_damage_collapse(double omega, double mean_stress, const MetalDamageParams& p);
+[[nodiscard]] double volume_damage_growth(double omega, double mean_stress,
+                                          const MetalDamageParams& p);
+/// Eq (4), third term: omega (sigma - sigma-)/(4 eta0) (< 0) for sigma < sigma- = (2/3) Y0 ln
+/// omega.
+[[nodiscard]] double volume_damage_collapse(double omega, double mean_stress,
+                                            const MetalDamageParams& p);
 /// Eq (4): the sum of the three terms.
 [[nodiscard]] double volume_damage_rate(double omega, double alpha, double mean_stress,
                                         const MetalDamageParams& p);
 /// The psi equation: C (Su/((1-omega)(1-alpha)) - Su*)_+  (1/s).
-[[nodiscard]] double shear_damage_rate(double omega, double alpha, double su, const MetalDamageParams& p);
+[[nodiscard]] double shear_damage_rate(double omega, double alpha, double su,
+                                       const MetalDamageParams& p);
 
 /// Eq (1), P-alpha form: p = (1-omega) p_s(rho/(1-omega), e); sound speed of the matrix.
 [[nodiscard]] MieGruneisen::State porous_pressure(const MieGruneisen& eos, double density,
@@ -162,7 +168,8 @@ template <class Rate>
 /// Integrates dy/dt = f(y) over dt with adaptive backward-Euler sub-steps (each changing y by at
 /// most dmax); y stays in [lo, hi]. Used by update() per variable and by the closed-form tests.
 template <class Rate>
-[[nodiscard]] double integrate_stiff(double y0, double dt, Rate&& rate, double lo, double hi, double dmax) {
+[[nodiscard]] double integrate_stiff(double y0, double dt, Rate&& rate, double lo, double hi,
+                                     double dmax) {
   double t = 0, h = dt, y = y0;
   while (t < dt) {
     h = std::min(h, dt - t);

@@ -45,7 +45,8 @@ struct MieGruneisen {
       const double den = 1.0 - (hugoniot_slope - 1.0) * mu;
       const double f = mu * (1.0 + mu), g = den * den;
       const double ph = k * f / g;
-      const double dph = k * ((1.0 + 2.0 * mu) * g + f * 2.0 * (hugoniot_slope - 1.0) * den) / (g * g);
+      const double dph =
+          k * ((1.0 + 2.0 * mu) * g + f * 2.0 * (hugoniot_slope - 1.0) * den) / (g * g);
       // p = p_H + Gamma0 rho0 (e - e_H), e_H = p_H mu / (2 rho0 (1 + mu)) on the Hugoniot.
       const double gfac = 1.0 - 0.5 * gruneisen * mu / (1.0 + mu);
       p = ph * gfac + gruneisen * rho0 * e;
@@ -62,7 +63,9 @@ struct MieGruneisen {
   }
 
   /// Hugoniot state behind a shock of particle velocity up: (Us, p) = (c0 + s up, rho0 Us up).
-  [[nodiscard]] double hugoniot_shock_speed(double up) const { return sound_speed + hugoniot_slope * up; }
+  [[nodiscard]] double hugoniot_shock_speed(double up) const {
+    return sound_speed + hugoniot_slope * up;
+  }
   [[nodiscard]] double hugoniot_pressure(double up) const {
     return reference_density * hugoniot_shock_speed(up) * up;
   }

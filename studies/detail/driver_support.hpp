@@ -2,6 +2,7 @@
 // What the coordinators of many runs share (the study driver, sphield-validate): the output
 // directory's lock, small text helpers and the CSV field splitter of the test databases.
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -15,9 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace sphield::studies::detail {
 
@@ -29,10 +28,11 @@ class DirectoryLock {
   DirectoryLock(const std::filesystem::path& dir, const std::string& who) {
     const std::filesystem::path file = dir / ".lock";
     fd_ = open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
     if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       close(fd_);
-      throw geometry::InputError(geometry::input_error_text(
+      throw core::InputError(core::input_error_text(
           dir.string(), 0, "", "", "another " + who + " is running on this directory"));
     }
   }

@@ -3,4 +3,4 @@
 sphield_add_tests(sphield-tests-docs
   TIERS unit
   SOURCES test_user_guide.cpp
-  LIBS sphield::geometry sphield::studies)
+  LIBS sphield::core sphield::studies)

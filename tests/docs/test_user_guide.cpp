@@ -6,10 +6,10 @@
 // file, and the reader's "unknown key ... (known here: a, b, c)" error names every key it
 // accepts in that table. A key the guide lists but the reader rejects, or one the reader takes
 // but the guide leaves out, fails the test with its name.
-#include <catch2/catch.hpp>
-
+#include <toml++/toml.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -18,17 +18,15 @@
 #include <string>
 #include <vector>
 
-#include <toml++/toml.h>
-
-#include "geometry/case.hpp"
-#include "geometry/case_reference.hpp"
-#include "geometry/input_error.hpp"
-#include "geometry/units.hpp"
+#include "core/case.hpp"
+#include "core/case_reference.hpp"
+#include "core/input_error.hpp"
+#include "core/units.hpp"
 #include "studies/study_file.hpp"
 
 namespace fs = std::filesystem;
-using sphield::geometry::InputError;
-using sphield::geometry::QuantityKind;
+using sphield::core::InputError;
+using sphield::core::QuantityKind;
 
 namespace {
 
@@ -74,7 +72,8 @@ std::vector<std::string> cells_of(const std::string& line) {
 }
 
 std::string unquoted(const std::string& cell) {
-  if (cell.size() >= 2 && cell.front() == '`' && cell.back() == '`') return cell.substr(1, cell.size() - 2);
+  if (cell.size() >= 2 && cell.front() == '`' && cell.back() == '`')
+    return cell.substr(1, cell.size() - 2);
   return cell;
 }
 
@@ -200,7 +199,7 @@ vtk = true
 
 std::string case_reader_error(const std::string& toml_text) {
   try {
-    (void)sphield::geometry::read_case_text(toml_text, "probe.toml", {}, source_dir / "materials");
+    (void)sphield::core::read_case_text(toml_text, "probe.toml", {}, source_dir / "materials");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -233,7 +232,8 @@ std::set<std::string> case_reader_keys() {
 // A temporary folder with a base case, a test-shot file and the probe studies.
 class StudyFolder {
  public:
-  StudyFolder() : root_(fs::temp_directory_path() / ("sphield-docs-test-" + std::to_string(getpid()))) {
+  StudyFolder()
+      : root_(fs::temp_directory_path() / ("sphield-docs-test-" + std::to_string(getpid()))) {
     fs::remove_all(root_);
     write_text(root_ / "case.toml", probe_case);
     write_text(root_ / "shots.csv", "\n");
@@ -347,13 +347,15 @@ std::string missing(const std::set<std::string>& a, const std::set<std::string>&
 
 TEST_CASE("docs/case-reference.md is the one generated from case_keys()", "[unit][docs]") {
   const std::string committed = read_text(source_dir / "docs" / "case-reference.md");
-  INFO("docs/case-reference.md is out of date: run "
-       "build/bin/sphield-gen-docs case-reference > docs/case-reference.md");
-  CHECK(committed == sphield::geometry::case_reference_markdown());
+  INFO(
+      "docs/case-reference.md is out of date: run "
+      "build/bin/sphield-gen-docs case-reference > docs/case-reference.md");
+  CHECK(committed == sphield::core::case_reference_markdown());
 }
 
 TEST_CASE("the case reference lists exactly the keys the case reader accepts", "[unit][docs]") {
-  const std::set<std::string> guide = names_of(documented_keys(source_dir / "docs" / "case-reference.md"));
+  const std::set<std::string> guide =
+      names_of(documented_keys(source_dir / "docs" / "case-reference.md"));
   const std::set<std::string> reader = case_reader_keys();
   REQUIRE(reader.size() > 30);
   INFO("in the guide, not accepted by the reader: " << missing(guide, reader));
@@ -363,7 +365,8 @@ TEST_CASE("the case reference lists exactly the keys the case reader accepts", "
 
 TEST_CASE("the study reference lists exactly the keys the study reader accepts", "[unit][docs]") {
   const StudyFolder folder;
-  const std::set<std::string> guide = names_of(documented_keys(source_dir / "docs" / "study-reference.md"));
+  const std::set<std::string> guide =
+      names_of(documented_keys(source_dir / "docs" / "study-reference.md"));
   const std::set<std::string> reader = study_reader_keys(folder);
   REQUIRE(reader.size() > 30);
   INFO("in the guide, not accepted by the reader: " << missing(guide, reader));
@@ -396,17 +399,20 @@ csv = "shots.csv"
   };
   const auto& o = *s.overlay;
   const Expected expected[] = {
-      {"study.bisection.relative_tolerance", QuantityKind::dimensionless, s.search.relative_tolerance},
+      {"study.bisection.relative_tolerance", QuantityKind::dimensionless,
+       s.search.relative_tolerance},
       {"study.bisection.lower_factor", QuantityKind::dimensionless, s.search.lower_factor},
       {"study.bisection.upper_factor", QuantityKind::dimensionless, s.search.upper_factor},
       {"study.bisection.widening_factor", QuantityKind::dimensionless, s.search.widening_factor},
-      {"study.bisection.max_runs", QuantityKind::dimensionless, static_cast<double>(s.search.max_runs)},
+      {"study.bisection.max_runs", QuantityKind::dimensionless,
+       static_cast<double>(s.search.max_runs)},
       {"study.timing.transit_factor", QuantityKind::dimensionless, s.transit_factor},
       {"study.timing.after_arrival", QuantityKind::time, s.after_arrival_s},
       {"study.overlay.thickness_tolerance", QuantityKind::dimensionless, o.thickness_tolerance},
       {"study.overlay.density_tolerance", QuantityKind::dimensionless, o.density_tolerance},
       {"study.overlay.standoff_tolerance", QuantityKind::dimensionless, o.standoff_tolerance},
-      {"study.overlay.areal_density_tolerance", QuantityKind::dimensionless, o.areal_density_tolerance},
+      {"study.overlay.areal_density_tolerance", QuantityKind::dimensionless,
+       o.areal_density_tolerance},
       {"study.overlay.velocity_tolerance", QuantityKind::dimensionless, o.velocity_tolerance},
       {"study.overlay.diameter_tolerance", QuantityKind::dimensionless, o.diameter_tolerance},
       {"study.overlay.angle_tolerance", QuantityKind::angle, o.angle_tolerance_rad},
@@ -414,7 +420,7 @@ csv = "shots.csv"
   for (const Expected& e : expected) {
     INFO(e.key);
     REQUIRE(guide.contains(e.key));
-    const double documented = sphield::geometry::parse_quantity(guide.at(e.key).default_value, e.kind);
+    const double documented = sphield::core::parse_quantity(guide.at(e.key).default_value, e.kind);
     CHECK(documented == Approx(e.value).epsilon(1e-12));
   }
 }

@@ -10,16 +10,16 @@ set(sphield_fuzz_flags
   -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 
 add_library(sphield_fuzz_readers STATIC
-  ${PROJECT_SOURCE_DIR}/geometry/input_error.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/install_paths.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/units.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/particle_set.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/toml_reader.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/case_reader.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/lattice.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/material_density.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/atomic_file.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/particle_file.cpp
+  ${PROJECT_SOURCE_DIR}/core/input_error.cpp
+  ${PROJECT_SOURCE_DIR}/core/install_paths.cpp
+  ${PROJECT_SOURCE_DIR}/core/units.cpp
+  ${PROJECT_SOURCE_DIR}/core/particle_set.cpp
+  ${PROJECT_SOURCE_DIR}/core/toml_reader.cpp
+  ${PROJECT_SOURCE_DIR}/core/case_reader.cpp
+  ${PROJECT_SOURCE_DIR}/core/lattice.cpp
+  ${PROJECT_SOURCE_DIR}/core/material_density.cpp
+  ${PROJECT_SOURCE_DIR}/core/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/core/particle_file.cpp
   ${PROJECT_SOURCE_DIR}/studies/ble.cpp
   ${PROJECT_SOURCE_DIR}/studies/ballistic_search.cpp
   ${PROJECT_SOURCE_DIR}/studies/process.cpp

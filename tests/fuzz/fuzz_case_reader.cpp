@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "core/case.hpp"
+#include "core/input_error.hpp"
 #include "fuzz_support.hpp"
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
 
-namespace geo = sphield::geometry;
+namespace core = sphield::core;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -22,15 +22,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (line.rfind("#set ", 0) == 0) overrides.push_back(line.substr(5));
   }
   const auto materials = sphield::fuzz::source_dir / "materials";
-  geo::Case c;
+  core::Case c;
   try {
-    c = geo::read_case_text(text, "fuzz.toml", overrides, materials);
-  } catch (const geo::InputError&) {
+    c = core::read_case_text(text, "fuzz.toml", overrides, materials);
+  } catch (const core::InputError&) {
     return 0;
   }
   try {
-    (void)geo::read_case_text(c.resolved_toml, "fuzz.toml (resolved)", {}, materials);
-  } catch (const geo::InputError& e) {
+    (void)core::read_case_text(c.resolved_toml, "fuzz.toml (resolved)", {}, materials);
+  } catch (const core::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     sphield::fuzz::broken("the resolved case text does not read back");
   }

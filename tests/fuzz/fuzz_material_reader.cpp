@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <string_view>
 
+#include "core/input_error.hpp"
+#include "core/material_density.hpp"
 #include "fuzz_support.hpp"
-#include "geometry/input_error.hpp"
-#include "geometry/layout.hpp"
 #include "solver/materials/material_library.hpp"
 
-namespace geo = sphield::geometry;
+namespace core = sphield::core;
 namespace sol = sphield::solver;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,12 +19,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   sphield::fuzz::write_file(dir / "Fuzz.toml",
                             std::string_view(reinterpret_cast<const char*>(data), size));
   try {
-    (void)geo::material_density(dir, "Fuzz");
-  } catch (const geo::InputError&) {
+    (void)core::material_density(dir, "Fuzz");
+  } catch (const core::InputError&) {
   }
   try {
     (void)sol::load_material(dir, "Fuzz");
-  } catch (const geo::InputError&) {
+  } catch (const core::InputError&) {
     return 0;
   }
   for (const char* model : {"elastic_plastic", "hydro"}) {
@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.metal_model_override = model;
     try {
       (void)sol::load_material(dir, "Fuzz", options);
-    } catch (const geo::InputError&) {
+    } catch (const core::InputError&) {
     }
   }
   return 0;

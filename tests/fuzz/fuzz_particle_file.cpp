@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
 #include "fuzz_support.hpp"
-#include "geometry/input_error.hpp"
-#include "geometry/particle_file.hpp"
 
-namespace geo = sphield::geometry;
+namespace core = sphield::core;
 
 namespace {
 
@@ -57,12 +57,12 @@ std::int64_t special_integer(FuzzedDataProvider& in) {
   return in.ConsumeIntegral<std::int64_t>();
 }
 
-geo::ParticleSet valid_set(FuzzedDataProvider& in) {
-  geo::ParticleSet p;
+core::ParticleSet valid_set(FuzzedDataProvider& in) {
+  core::ParticleSet p;
   const auto dims = in.ConsumeIntegralInRange(0, 2);
-  p.dimension = dims == 0   ? geo::Dimension::planar
-                : dims == 1 ? geo::Dimension::axisymmetric
-                            : geo::Dimension::three_d;
+  p.dimension = dims == 0   ? core::Dimension::planar
+                : dims == 1 ? core::Dimension::axisymmetric
+                            : core::Dimension::three_d;
   p.time_s = in.ConsumeBool() ? 0.0 : 1e-6;
   p.spacing_m = 1e-4;
   p.case_toml = in.ConsumeBool() ? "[case]\nname = \"fuzz\"\n" : "";
@@ -288,7 +288,7 @@ bool ids_within(const std::vector<std::int32_t>& ids, std::size_t names) {
   return true;
 }
 
-void check_promises(const geo::ParticleSet& p) {
+void check_promises(const core::ParticleSet& p) {
   using sphield::fuzz::broken;
   try {
     p.check_consistent();
@@ -324,20 +324,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FuzzedDataProvider in(data, size);
   const auto file = sphield::fuzz::scratch() / "particles.h5";
   // The writer's file for these choices, written once (the writer costs most of an execution).
-  const geo::ParticleSet valid = valid_set(in);
-  const auto base = sphield::fuzz::scratch() /
-                    ("base-" + geo::to_string(valid.dimension) + "-" + std::to_string(valid.size()) +
-                     (valid.time_s > 0 ? "-t" : "") + (valid.case_toml.empty() ? "" : "-c") +
-                     (valid.scalars.empty() ? "" : "-s") + ".h5");
-  if (!std::filesystem::exists(base)) geo::write_particle_file(base, valid);
+  const core::ParticleSet valid = valid_set(in);
+  const auto base =
+      sphield::fuzz::scratch() /
+      ("base-" + core::to_string(valid.dimension) + "-" + std::to_string(valid.size()) +
+       (valid.time_s > 0 ? "-t" : "") + (valid.case_toml.empty() ? "" : "-c") +
+       (valid.scalars.empty() ? "" : "-s") + ".h5");
+  if (!std::filesystem::exists(base)) core::write_particle_file(base, valid);
   std::filesystem::copy_file(base, file, std::filesystem::copy_options::overwrite_existing);
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (h5 < 0) sphield::fuzz::broken("the writer's file does not open");
   edit(h5, in);
   H5Fclose(h5);
   try {
-    check_promises(geo::read_particle_file(file));
-  } catch (const geo::InputError&) {
+    check_promises(core::read_particle_file(file));
+  } catch (const core::InputError&) {
   }
   return 0;
 }

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "core/input_error.hpp"
 #include "fuzz_support.hpp"
-#include "geometry/input_error.hpp"
 #include "studies/study_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // What a resumed study compares must be computable for any study that reads.
     (void)s.case_definition();
     (void)s.sweep_definition();
-  } catch (const sphield::geometry::InputError&) {
+  } catch (const sphield::core::InputError&) {
   }
   return 0;
 }

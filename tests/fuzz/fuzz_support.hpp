@@ -1,6 +1,6 @@
 #pragma once
 // Shared by the fuzz targets: a scratch folder per process, the source tree's folders, and the
-// one rule every target checks: a reader either succeeds or throws geometry::InputError
+// one rule every target checks: a reader either succeeds or throws core::InputError
 // (anything else escapes to libFuzzer, which reports it as a crash, as it does for signals,
 // sanitizer reports and hangs).
 #include <unistd.h>

@@ -6,28 +6,28 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <csignal>
-#include <functional>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <catch2/catch.hpp>
-
-#include "geometry/atomic_file.hpp"
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
 #include "geometry/layout.hpp"
-#include "geometry/particle_file.hpp"
 #include "geometry/vtu_writer.hpp"
 
 namespace geo = sphield::geometry;
+namespace core = sphield::core;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -49,7 +49,9 @@ class TempDir {
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
   }
-  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const {
+    return path_ / name;
+  }
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -64,25 +66,30 @@ std::string read_text(const std::filesystem::path& file) {
 }
 
 /// A small layout of the given dimension with snapshot-like extra fields.
-geo::ParticleSet sample_set(geo::Dimension d, const std::filesystem::path& materials) {
+core::ParticleSet sample_set(core::Dimension d, const std::filesystem::path& materials) {
   std::ofstream(materials / "TestAl.toml") << "[material]\ndensity = \"2700 kg/m^3\"\n";
   std::ofstream(materials / "TestCu.toml") << "[material]\ndensity = \"8960 kg/m^3\"\n";
-  geo::Case c;
+  core::Case c;
   c.source = "sample.toml";
   c.dimension = d;
-  c.spacing_m = d == geo::Dimension::three_d ? 0.25 * mm : 0.1 * mm;
-  c.lattice = d == geo::Dimension::three_d ? geo::Lattice::close_packed : geo::Lattice::hexagonal;
+  c.spacing_m = d == core::Dimension::three_d ? 0.25 * mm : 0.1 * mm;
+  c.lattice =
+      d == core::Dimension::three_d ? core::Lattice::close_packed : core::Lattice::hexagonal;
   c.materials_dir = materials;
   c.resolved_toml = "[case]\nname = \"sample – ünïcode\"\nspacing = \"0.5 mm\"\n";
   c.projectile.material = "TestAl";
-  c.projectile.shape = geo::ProjectileShape::sphere;
+  c.projectile.shape = core::ProjectileShape::sphere;
   c.projectile.diameter_m = 2 * mm;
   c.projectile.velocity_m_s = 5000;
   c.projectile.standoff_m = 0.5 * mm;
   c.layers = {{.name = "bumper", .material = "TestCu", .thickness_m = 1 * mm, .width_m = 6 * mm},
-              {.name = "rear_wall", .material = "TestAl", .thickness_m = 2 * mm,
-               .gap_m = 3 * mm, .width_m = 6 * mm, .front_m = 4 * mm}};
-  if (d == geo::Dimension::planar) c.projectile.angle_rad = 0.3;
+              {.name = "rear_wall",
+               .material = "TestAl",
+               .thickness_m = 2 * mm,
+               .gap_m = 3 * mm,
+               .width_m = 6 * mm,
+               .front_m = 4 * mm}};
+  if (d == core::Dimension::planar) c.projectile.angle_rad = 0.3;
   auto p = geo::generate_layout(c);
   p.time_s = 1.25e-6;
   const std::size_t n = p.size();
@@ -98,7 +105,7 @@ geo::ParticleSet sample_set(geo::Dimension d, const std::filesystem::path& mater
   return p;
 }
 
-void check_equal(const geo::ParticleSet& a, const geo::ParticleSet& b) {
+void check_equal(const core::ParticleSet& a, const core::ParticleSet& b) {
   CHECK(a.dimension == b.dimension);
   CHECK(a.time_s == b.time_s);
   CHECK(a.spacing_m == b.spacing_m);
@@ -121,7 +128,8 @@ void check_equal(const geo::ParticleSet& a, const geo::ParticleSet& b) {
 }
 
 /// Replaces the first occurrence of `from` (same length as `to`) in a binary file.
-void patch_bytes(const std::filesystem::path& file, const std::string& from, const std::string& to) {
+void patch_bytes(const std::filesystem::path& file, const std::string& from,
+                 const std::string& to) {
   std::string bytes = read_text(file);
   const auto at = bytes.find(from);
   REQUIRE(at != std::string::npos);
@@ -151,7 +159,8 @@ RunResult run_program(const std::vector<std::string>& args, const std::filesyste
   }
   RunResult r;
   int status = 0;
-  if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.status = WEXITSTATUS(status);
+  if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status))
+    r.status = WEXITSTATUS(status);
   r.output = read_text(log);
   return r;
 }
@@ -164,90 +173,91 @@ std::string shipped_case(const char* name) {
 }  // namespace
 
 TEST_CASE("particle files round trip field by field in every dimension", "[unit][particle_file]") {
-  const auto d = GENERATE(geo::Dimension::planar, geo::Dimension::axisymmetric,
-                          geo::Dimension::three_d);
-  INFO("dimension " << geo::to_string(d));
+  const auto d =
+      GENERATE(core::Dimension::planar, core::Dimension::axisymmetric, core::Dimension::three_d);
+  INFO("dimension " << core::to_string(d));
   TempDir tmp;
   const auto p = sample_set(d, tmp.path());
   REQUIRE(p.size() > 1024);  // large enough for the chunked, compressed datasets
   const auto file = tmp / "layout.h5";
-  geo::write_particle_file(file, p);
+  core::write_particle_file(file, p);
   CHECK_FALSE(std::filesystem::exists(tmp / "layout.h5.tmp"));
-  check_equal(geo::read_particle_file(file), p);
+  check_equal(core::read_particle_file(file), p);
 
   // Uncompressed files read back the same.
-  geo::write_particle_file(tmp / "raw.h5", p, geo::ParticleFileOptions{0, geo::particle_schema_version, {}});
-  check_equal(geo::read_particle_file(tmp / "raw.h5"), p);
+  core::write_particle_file(tmp / "raw.h5", p,
+                            core::ParticleFileOptions{0, core::particle_schema_version, {}});
+  check_equal(core::read_particle_file(tmp / "raw.h5"), p);
 }
 
 TEST_CASE("an empty particle set round trips", "[unit][particle_file]") {
   TempDir tmp;
-  geo::ParticleSet p;
-  p.dimension = geo::Dimension::axisymmetric;
-  geo::write_particle_file(tmp / "empty.h5", p);
-  const auto q = geo::read_particle_file(tmp / "empty.h5");
+  core::ParticleSet p;
+  p.dimension = core::Dimension::axisymmetric;
+  core::write_particle_file(tmp / "empty.h5", p);
+  const auto q = core::read_particle_file(tmp / "empty.h5");
   CHECK(q.size() == 0);
-  CHECK(q.dimension == geo::Dimension::axisymmetric);
+  CHECK(q.dimension == core::Dimension::axisymmetric);
   CHECK(q.body_names.empty());
 }
 
 TEST_CASE("unreadable particle files give one-line InputErrors naming the file",
           "[unit][particle_file]") {
   TempDir tmp;
-  const auto p = sample_set(geo::Dimension::axisymmetric, tmp.path());
+  const auto p = sample_set(core::Dimension::axisymmetric, tmp.path());
   auto one_line = [](const std::string& s) { return s.find('\n') == std::string::npos; };
 
   SECTION("missing file") {
     try {
-      (void)geo::read_particle_file(tmp / "absent.h5");
+      (void)core::read_particle_file(tmp / "absent.h5");
       FAIL("no exception");
-    } catch (const geo::InputError& e) {
+    } catch (const core::InputError& e) {
       CHECK_THAT(e.what(), Contains("absent.h5") && Contains("no such"));
       CHECK(one_line(e.what()));
     }
   }
   SECTION("not an HDF5 file") {
     std::ofstream(tmp / "text.h5") << "position,velocity\n1,2\n";
-    CHECK_THROWS_WITH(geo::read_particle_file(tmp / "text.h5"),
+    CHECK_THROWS_WITH(core::read_particle_file(tmp / "text.h5"),
                       Contains("text.h5") && Contains("not an HDF5 file"));
   }
   SECTION("truncated file") {
-    geo::write_particle_file(tmp / "cut.h5", p);
+    core::write_particle_file(tmp / "cut.h5", p);
     std::filesystem::resize_file(tmp / "cut.h5", std::filesystem::file_size(tmp / "cut.h5") / 2);
     try {
-      (void)geo::read_particle_file(tmp / "cut.h5");
+      (void)core::read_particle_file(tmp / "cut.h5");
       FAIL("no exception");
-    } catch (const geo::InputError& e) {
+    } catch (const core::InputError& e) {
       CHECK_THAT(e.what(), Contains("cut.h5"));
       CHECK(one_line(e.what()));
     }
   }
   SECTION("missing dataset") {
-    geo::write_particle_file(tmp / "nopressure.h5", p);
+    core::write_particle_file(tmp / "nopressure.h5", p);
     // Rename the link (same length, same sort order among its siblings).
     patch_bytes(tmp / "nopressure.h5", std::string("pressure\0", 9), std::string("pressurX\0", 9));
-    CHECK_THROWS_WITH(geo::read_particle_file(tmp / "nopressure.h5"),
+    CHECK_THROWS_WITH(core::read_particle_file(tmp / "nopressure.h5"),
                       Contains("nopressure.h5") && Contains("missing dataset /particles/pressure"));
   }
   SECTION("schema version mismatch") {
-    geo::write_particle_file(tmp / "future.h5", p,
-                             geo::ParticleFileOptions{1, geo::particle_schema_version + 1, {}});
-    CHECK_THROWS_WITH(geo::read_particle_file(tmp / "future.h5"),
+    core::write_particle_file(tmp / "future.h5", p,
+                              core::ParticleFileOptions{1, core::particle_schema_version + 1, {}});
+    CHECK_THROWS_WITH(core::read_particle_file(tmp / "future.h5"),
                       Contains("future.h5") && Contains("schema_version"));
   }
 }
 
 TEST_CASE("VTU files carry every field; PVD collections list the series", "[unit][particle_file]") {
   TempDir tmp;
-  const auto p = sample_set(geo::Dimension::three_d, tmp.path());
+  const auto p = sample_set(core::Dimension::three_d, tmp.path());
   geo::write_vtu(tmp / "layout.vtu", p);
   const std::string vtu = read_text(tmp / "layout.vtu");
   CHECK(vtu.rfind("<VTKFile", 0) == 0);
   CHECK_THAT(vtu, Contains("type=\"UnstructuredGrid\"") && Contains("vtkZLibDataCompressor") &&
                       Contains("format=\"appended\""));
-  for (const char* field : {"velocity", "mass", "volume", "smoothing_length", "density",
-                            "pressure", "material", "body", "volume_damage", "temperature",
-                            "deviatoric_stress", "TimeValue", "body_names"}) {
+  for (const char* field :
+       {"velocity", "mass", "volume", "smoothing_length", "density", "pressure", "material", "body",
+        "volume_damage", "temperature", "deviatoric_stress", "TimeValue", "body_names"}) {
     INFO(field);
     CHECK_THAT(vtu, Contains(std::string("Name=\"") + field + "\""));
   }
@@ -257,8 +267,7 @@ TEST_CASE("VTU files carry every field; PVD collections list the series", "[unit
 
   geo::write_pvd(tmp / "particles.pvd", {{0.0, "vtk/000000.vtu"}, {1.5e-6, "vtk/000001.vtu"}});
   const std::string pvd = read_text(tmp / "particles.pvd");
-  CHECK_THAT(pvd, Contains("type=\"Collection\"") &&
-                      Contains("timestep=\"1.5e-06\"") &&
+  CHECK_THAT(pvd, Contains("type=\"Collection\"") && Contains("timestep=\"1.5e-06\"") &&
                       Contains("file=\"vtk/000001.vtu\""));
 }
 
@@ -278,9 +287,9 @@ TEST_CASE("sphield-layout writes the shipped cases in all three dimensions", "[u
   };
   TempDir tmp;
   for (const auto& run : runs) {
-    std::vector<std::string> args{layout_binary(), shipped_case(run.case_file), "-o",
-                                  (tmp / "layout.h5").string(), "--vtk",
-                                  (tmp / "layout.vtu").string()};
+    std::vector<std::string> args{
+        layout_binary(), shipped_case(run.case_file),  "-o", (tmp / "layout.h5").string(),
+        "--vtk",         (tmp / "layout.vtu").string()};
     std::string label = run.case_file;
     for (const auto& o : run.overrides) {
       args.push_back("--set");
@@ -294,10 +303,10 @@ TEST_CASE("sphield-layout writes the shipped cases in all three dimensions", "[u
     CHECK_THAT(result.output, Contains("projectile") && Contains("rear_wall"));
 
     // The file holds exactly what the library generates in-process for the same case.
-    const auto c = geo::read_case(shipped_case(run.case_file), run.overrides);
+    const auto c = core::read_case(shipped_case(run.case_file), run.overrides);
     geo::LayoutReport report;
     const auto expected = geo::generate_layout(c, &report);
-    const auto p = geo::read_particle_file(tmp / "layout.h5");
+    const auto p = core::read_particle_file(tmp / "layout.h5");
     check_equal(p, expected);
     CHECK(p.dimension == c.dimension);
     CHECK(p.body_names.front() == "projectile");
@@ -311,10 +320,11 @@ TEST_CASE("sphield-layout writes the shipped cases in all three dimensions", "[u
       for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.body[i] == static_cast<int>(b)) mass += p.mass[i];
       }
-      CHECK(mass == Approx(report.bodies[b].density_kg_m3 * report.bodies[b].exact_volume_m3)
-                        .epsilon(0.01));
+      CHECK(
+          mass ==
+          Approx(report.bodies[b].density_kg_m3 * report.bodies[b].exact_volume_m3).epsilon(0.01));
     }
-    const std::size_t axis = c.dimension == geo::Dimension::three_d ? 2 : 1;
+    const std::size_t axis = c.dimension == core::Dimension::three_d ? 2 : 1;
     CHECK(p.velocity.front()[axis] == Approx(c.projectile.velocity_m_s));
     CHECK(std::filesystem::file_size(tmp / "layout.vtu") > 1000);
   }
@@ -328,8 +338,8 @@ TEST_CASE("sphield-layout: bad input is one line 'error: ...' with exit status 2
     return s.rfind("error: ", 0) == 0 && s.find('\n') == s.size() - 1;
   };
   SECTION("missing case file") {
-    const auto r = run_program({layout_binary(), (tmp / "absent.toml").string(), "-o", out},
-                               tmp / "log.txt");
+    const auto r =
+        run_program({layout_binary(), (tmp / "absent.toml").string(), "-o", out}, tmp / "log.txt");
     CHECK(r.status == 2);
     CHECK(one_error_line(r.output));
     CHECK_THAT(r.output, Contains("absent.toml"));
@@ -344,7 +354,8 @@ TEST_CASE("sphield-layout: bad input is one line 'error: ...' with exit status 2
     CHECK_FALSE(std::filesystem::exists(out));
   }
   SECTION("missing -o") {
-    const auto r = run_program({layout_binary(), shipped_case("whipple-c93.toml")}, tmp / "log.txt");
+    const auto r =
+        run_program({layout_binary(), shipped_case("whipple-c93.toml")}, tmp / "log.txt");
     CHECK(r.status == 2);
     CHECK(one_error_line(r.output));
   }
@@ -386,14 +397,14 @@ TEST_CASE("sphield-layout with a shipped mesh projectile (3-D half model, axisym
     const auto result = run_program(args, tmp / "log.txt");
     INFO(result.output);
     REQUIRE(result.status == 0);
-    const auto p = geo::read_particle_file(tmp / "mesh.h5");
-    const auto c = geo::read_case(tmp / "mesh.toml", overrides);
+    const auto p = core::read_particle_file(tmp / "mesh.h5");
+    const auto c = core::read_case(tmp / "mesh.toml", overrides);
     geo::LayoutReport report;
     check_equal(p, geo::generate_layout(c, &report));
     // The icosphere's volume (polyhedron, half model; revolved section) times rho.
     const double scale3 = 27e-9;
-    const double exact = c.dimension == geo::Dimension::three_d ? 0.5190926021368799 * scale3 / 2
-                                                                : 0.5235987755982988 * scale3;
+    const double exact = c.dimension == core::Dimension::three_d ? 0.5190926021368799 * scale3 / 2
+                                                                 : 0.5235987755982988 * scale3;
     double mass = 0;
     for (std::size_t i = 0; i < p.size(); ++i) mass += p.body[i] == 0 ? p.mass[i] : 0.0;
     CHECK(mass == Approx(report.bodies[0].density_kg_m3 * exact).epsilon(0.015));
@@ -404,39 +415,46 @@ TEST_CASE("sphield-layout with a shipped mesh projectile (3-D half model, axisym
 TEST_CASE("reading validates every value: the file, the dataset and the first bad index",
           "[unit][particle_file]") {
   TempDir tmp;
-  const auto good = sample_set(geo::Dimension::axisymmetric, tmp.path());
+  const auto good = sample_set(core::Dimension::axisymmetric, tmp.path());
   const double nan = std::nan("");
   struct Damage {
     const char* what;
-    std::function<void(geo::ParticleSet&)> apply;
+    std::function<void(core::ParticleSet&)> apply;
     const char* expected;
   };
   const std::vector<Damage> damages = {
-      {"NaN mass", [&](geo::ParticleSet& p) { p.mass[17] = nan; }, "/particles/mass[17]"},
-      {"negative mass", [](geo::ParticleSet& p) { p.mass[5] = -1e-9; }, "/particles/mass[5]"},
-      {"zero volume", [](geo::ParticleSet& p) { p.volume[2] = 0; }, "/particles/volume[2]"},
-      {"zero density", [](geo::ParticleSet& p) { p.density[3] = 0; }, "/particles/density[3]"},
-      {"negative h", [](geo::ParticleSet& p) { p.smoothing_length[4] = -1; }, "/particles/smoothing_length[4]"},
-      {"NaN position", [&](geo::ParticleSet& p) { p.position[9][1] = nan; }, "/particles/position[9][1]"},
-      {"infinite velocity", [](geo::ParticleSet& p) { p.velocity[1][0] = INFINITY; }, "/particles/velocity[1][0]"},
-      {"NaN pressure", [&](geo::ParticleSet& p) { p.pressure[6] = nan; }, "/particles/pressure[6]"},
-      {"NaN damage", [&](geo::ParticleSet& p) { p.scalars["volume_damage"][8] = nan; }, "/particles/volume_damage[8]"},
-      {"NaN stress", [&](geo::ParticleSet& p) { p.tensors["deviatoric_stress"][7][5] = nan; },
+      {"NaN mass", [&](core::ParticleSet& p) { p.mass[17] = nan; }, "/particles/mass[17]"},
+      {"negative mass", [](core::ParticleSet& p) { p.mass[5] = -1e-9; }, "/particles/mass[5]"},
+      {"zero volume", [](core::ParticleSet& p) { p.volume[2] = 0; }, "/particles/volume[2]"},
+      {"zero density", [](core::ParticleSet& p) { p.density[3] = 0; }, "/particles/density[3]"},
+      {"negative h", [](core::ParticleSet& p) { p.smoothing_length[4] = -1; },
+       "/particles/smoothing_length[4]"},
+      {"NaN position", [&](core::ParticleSet& p) { p.position[9][1] = nan; },
+       "/particles/position[9][1]"},
+      {"infinite velocity", [](core::ParticleSet& p) { p.velocity[1][0] = INFINITY; },
+       "/particles/velocity[1][0]"},
+      {"NaN pressure", [&](core::ParticleSet& p) { p.pressure[6] = nan; },
+       "/particles/pressure[6]"},
+      {"NaN damage", [&](core::ParticleSet& p) { p.scalars["volume_damage"][8] = nan; },
+       "/particles/volume_damage[8]"},
+      {"NaN stress", [&](core::ParticleSet& p) { p.tensors["deviatoric_stress"][7][5] = nan; },
        "/particles/deviatoric_stress[7][5]"},
-      {"body id outside body_names", [](geo::ParticleSet& p) { p.body[11] = 7; }, "/particles/body[11]"},
-      {"negative material id", [](geo::ParticleSet& p) { p.material[12] = -1; }, "/particles/material[12]"},
-      {"NaN time", [&](geo::ParticleSet& p) { p.time_s = nan; }, "time_s"},
+      {"body id outside body_names", [](core::ParticleSet& p) { p.body[11] = 7; },
+       "/particles/body[11]"},
+      {"negative material id", [](core::ParticleSet& p) { p.material[12] = -1; },
+       "/particles/material[12]"},
+      {"NaN time", [&](core::ParticleSet& p) { p.time_s = nan; }, "time_s"},
   };
   for (const auto& d : damages) {
     INFO(d.what);
     auto p = good;
     d.apply(p);
     const auto file = tmp / "bad.h5";
-    geo::write_particle_file(file, p);  // the writer stores what it is given
+    core::write_particle_file(file, p);  // the writer stores what it is given
     try {
-      (void)geo::read_particle_file(file);
+      (void)core::read_particle_file(file);
       FAIL("no exception");
-    } catch (const geo::InputError& e) {
+    } catch (const core::InputError& e) {
       const std::string what = e.what();
       CHECK_THAT(what, Contains("bad.h5") && Contains(d.expected));
       CHECK(what.find('\n') == std::string::npos);
@@ -447,18 +465,18 @@ TEST_CASE("reading validates every value: the file, the dataset and the first ba
 TEST_CASE("optional root text round trips; files written before it read without it",
           "[unit][particle_file]") {
   TempDir tmp;
-  const auto p = sample_set(geo::Dimension::planar, tmp.path());
-  geo::ParticleFileOptions options;
+  const auto p = sample_set(core::Dimension::planar, tmp.path());
+  core::ParticleFileOptions options;
   options.root_text = {{"run_id", "0123456789abcdef"}, {"layout_keys", "a = 1 m\nb = x\n"}};
-  geo::write_particle_file(tmp / "tagged.h5", p, options);
+  core::write_particle_file(tmp / "tagged.h5", p, options);
   std::map<std::string, std::string> text;
-  check_equal(geo::read_particle_file(tmp / "tagged.h5", &text), p);
+  check_equal(core::read_particle_file(tmp / "tagged.h5", &text), p);
   CHECK(text == options.root_text);
-  geo::write_particle_file(tmp / "plain.h5", p);
-  (void)geo::read_particle_file(tmp / "plain.h5", &text);
+  core::write_particle_file(tmp / "plain.h5", p);
+  (void)core::read_particle_file(tmp / "plain.h5", &text);
   CHECK(text.empty());
   options.root_text = {{"time_s", "clash"}};
-  CHECK_THROWS_AS(geo::write_particle_file(tmp / "clash.h5", p, options), std::invalid_argument);
+  CHECK_THROWS_AS(core::write_particle_file(tmp / "clash.h5", p, options), std::invalid_argument);
 }
 
 TEST_CASE("a failed write keeps the previous file and leaves no temporary file",
@@ -466,14 +484,15 @@ TEST_CASE("a failed write keeps the previous file and leaves no temporary file",
   // The write fails deterministically: a child process under a file-size limit (EFBIG) writes
   // over an existing, smaller file. Its exit status says what it saw.
   TempDir tmp;
-  const auto small = sample_set(geo::Dimension::axisymmetric, tmp.path());
+  const auto small = sample_set(core::Dimension::axisymmetric, tmp.path());
   auto large = small;
   for (int k = 0; k < 40; ++k) {  // distinct values: the compressed VTU must grow too
     auto& extra = large.scalars["extra_" + std::to_string(k)];
-    for (std::size_t i = 0; i < large.size(); ++i) extra.push_back(std::sin(1e3 * k + static_cast<double>(i)));
+    for (std::size_t i = 0; i < large.size(); ++i)
+      extra.push_back(std::sin(1e3 * k + static_cast<double>(i)));
   }
   const auto file = tmp / "kept.h5";
-  geo::write_particle_file(file, small);
+  core::write_particle_file(file, small);
   const std::string before = read_text(file);
   const auto limit = static_cast<rlim_t>(before.size() + 4096);
   for (const char* writer : {"hdf5", "vtu"}) {
@@ -490,11 +509,15 @@ TEST_CASE("a failed write keeps the previous file and leaves no temporary file",
         if (std::string(writer) == "vtu") {
           geo::write_vtu(target, large);
         } else {
-          geo::write_particle_file(target, large, geo::ParticleFileOptions{0, geo::particle_schema_version, {}});
+          core::write_particle_file(
+              target, large, core::ParticleFileOptions{0, core::particle_schema_version, {}});
         }
-      } catch (const geo::IoError& e) {
+      } catch (const core::IoError& e) {
         const std::string what = e.what();
-        _exit(what.find("File too large") != std::string::npos && what.find('\n') == std::string::npos ? 0 : 3);
+        _exit(what.find("File too large") != std::string::npos &&
+                      what.find('\n') == std::string::npos
+                  ? 0
+                  : 3);
       } catch (...) {
         _exit(4);
       }
@@ -507,5 +530,5 @@ TEST_CASE("a failed write keeps the previous file and leaves no temporary file",
     CHECK(read_text(target) == target_before);
     CHECK_FALSE(std::filesystem::exists(target.string() + ".tmp"));
   }
-  check_equal(geo::read_particle_file(file), small);
+  check_equal(core::read_particle_file(file), small);
 }

@@ -8,14 +8,15 @@
 // either side (5..6 s, 9..10 s), flies off at 300 m/s.
 #include <algorithm>
 #include <vector>
+
 #include "synthetic.hpp"
 
 namespace sphield::postproc::testing {
 
 struct SequenceSpec {
   int snapshots = 13;
-  int hole_from = 7;     // -1: never
-  int spall_from = -1;   // -1: never
+  int hole_from = 7;    // -1: never
+  int spall_from = -1;  // -1: never
 };
 
 inline ParticleSet make_snapshot(Dimension d, const SequenceSpec& spec, int k) {
@@ -23,10 +24,11 @@ inline ParticleSet make_snapshot(Dimension d, const SequenceSpec& spec, int k) {
   const double t = k * 1e-6;
   ParticleSet p = empty_set(d, s);
   p.time_s = t;
-  add_plate(p, 1, 0.0, 2 * s, 20 * s, s, [&](const Vec3d& x) { return lateral_distance(d, x) >= 3 * s; });
+  add_plate(p, 1, 0.0, 2 * s, 20 * s, s,
+            [&](const Vec3d& x) { return lateral_distance(d, x) >= 3 * s; });
   const auto wall = add_plate(p, 2, 12 * s, 4 * s, 20 * s, s);
   const std::size_t ax = static_cast<std::size_t>(axial_axis(d));
-  const double depth = 250.0 * std::min(t, 8e-6);      // 2 mm at 8 us
+  const double depth = 250.0 * std::min(t, 8e-6);  // 2 mm at 8 us
   const double speed = t < 8e-6 ? 250.0 : 0.0;
   const double radius = 15 * s;
   for (const auto i : wall) {

@@ -8,14 +8,15 @@
 #include <numbers>
 #include <string>
 #include <vector>
-#include "geometry/particle_set.hpp"
+
+#include "core/particle_set.hpp"
 #include "postproc/shield_frame.hpp"
 
 namespace sphield::postproc::testing {
 
-using geometry::Dimension;
-using geometry::ParticleSet;
-using geometry::Vec3d;
+using core::Dimension;
+using core::ParticleSet;
+using core::Vec3d;
 
 inline constexpr double density = 2700.0;
 
@@ -35,7 +36,8 @@ inline ParticleSet empty_set(Dimension d, double s) {
 }
 
 /// Appends one particle (scalars zero, temperature 293 K).
-inline std::size_t add_particle(ParticleSet& p, int body, const Vec3d& x, const Vec3d& v, double s) {
+inline std::size_t add_particle(ParticleSet& p, int body, const Vec3d& x, const Vec3d& v,
+                                double s) {
   const std::size_t i = p.size();
   p.resize(i + 1);
   p.position[i] = x;

@@ -1,9 +1,9 @@
 // Debris cloud: selection (beyond the bumper, not an intact layer) and exact metrics on a cloud
 // with known particle velocities.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
+
 #include "postproc/run_analysis.hpp"
 #include "synthetic.hpp"
 
@@ -16,10 +16,12 @@ constexpr double s = 1e-3;
 constexpr double wall_front = 80 * s;
 
 Vec3d at(Dimension d, double lateral, double axial_position) {
-  return d == Dimension::three_d ? Vec3d{lateral, 0.5 * s, axial_position} : Vec3d{lateral, axial_position, 0.0};
+  return d == Dimension::three_d ? Vec3d{lateral, 0.5 * s, axial_position}
+                                 : Vec3d{lateral, axial_position, 0.0};
 }
 Vec3d velocity(Dimension d, double lateral, double axial_velocity) {
-  return d == Dimension::three_d ? Vec3d{lateral, 0.0, axial_velocity} : Vec3d{lateral, axial_velocity, 0.0};
+  return d == Dimension::three_d ? Vec3d{lateral, 0.0, axial_velocity}
+                                 : Vec3d{lateral, axial_velocity, 0.0};
 }
 
 ParticleSet intact_shield(Dimension d) {
@@ -35,19 +37,21 @@ struct Cloud {
 };
 
 // The bumper holed (lateral < 3 s), a bumper lip (linked to the plate, past its rear face), two
-// failed bumper particles, a projectile particle thrown back in front of the bumper, and 30 projectile
-// particles 2 s apart on a line, v_axial = 1000 + 100 k m/s, v_lateral = 50 (k - 15) m/s.
+// failed bumper particles, a projectile particle thrown back in front of the bumper, and 30
+// projectile particles 2 s apart on a line, v_axial = 1000 + 100 k m/s, v_lateral = 50 (k - 15)
+// m/s.
 Cloud cloud(Dimension d) {
   Cloud c{empty_set(d, s), {}};
   auto& p = c.particles;
-  add_plate(p, 1, 0.0, 2 * s, 20 * s, s, [&](const Vec3d& x) { return lateral_distance(d, x) >= 3 * s; });
+  add_plate(p, 1, 0.0, 2 * s, 20 * s, s,
+            [&](const Vec3d& x) { return lateral_distance(d, x) >= 3 * s; });
   add_plate(p, 2, wall_front, 4 * s, 20 * s, s);
-  add_particle(p, 1, at(d, 3.5 * s, 2.5 * s), velocity(d, 0, 50), s);          // lip
+  add_particle(p, 1, at(d, 3.5 * s, 2.5 * s), velocity(d, 0, 50), s);  // lip
   for (const double a : {5 * s, 9 * s}) {  // failed bumper particles: debris, one fragment each
     const auto i = add_particle(p, 1, at(d, 0.5 * s, a), velocity(d, 100, 2000), s);
     set_scalar(p, "failed", i, 1.0);
   }
-  add_particle(p, 0, at(d, 0.5 * s, -3 * s), velocity(d, 0, -500), s);         // thrown back
+  add_particle(p, 0, at(d, 0.5 * s, -3 * s), velocity(d, 0, -500), s);  // thrown back
   for (int k = 0; k < 30; ++k) {
     c.projectile.push_back(add_particle(p, 0, at(d, 0.5 * s, (4 + 2 * k) * s),
                                         velocity(d, 50.0 * (k - 15), 1000.0 + 100 * k), s));
@@ -59,7 +63,7 @@ Cloud cloud(Dimension d) {
 
 TEST_CASE("a cloud with known velocities: leading edge, radial velocity, angle exact", "[unit]") {
   for (const auto d : {Dimension::planar, Dimension::axisymmetric, Dimension::three_d}) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const auto frame = frame_from_particles(intact_shield(d));
     const Cloud c = cloud(d);
     const auto a = analyse_snapshot(c.particles, frame, PostOptions{});
@@ -71,7 +75,8 @@ TEST_CASE("a cloud with known velocities: leading edge, radial velocity, angle e
     CHECK(dc.leading_edge_velocity_m_s == 3900.0);
     CHECK(dc.leading_edge_velocity_p95_m_s == 3800.0);
     CHECK(dc.radial_velocity_m_s == 750.0);
-    CHECK(dc.half_angle_deg == Approx(std::atan(750.0 / 3900.0) * 180.0 / std::numbers::pi).epsilon(1e-14));
+    CHECK(dc.half_angle_deg ==
+          Approx(std::atan(750.0 / 3900.0) * 180.0 / std::numbers::pi).epsilon(1e-14));
     CHECK(dc.leading_edge_position_m == Approx(62 * s).epsilon(1e-14));
     CHECK(dc.projectile.mass_kg == Approx(30 * m).epsilon(1e-14));
     CHECK(dc.bumper.mass_kg == Approx(2 * m).epsilon(1e-14));
@@ -106,7 +111,7 @@ TEST_CASE("debris reaching the rear wall is counted with its momentum and energy
   c.particles.position[last][1] = wall_front - 0.2 * s + 0.0;  // not yet
   auto a = analyse_snapshot(c.particles, frame, PostOptions{});
   CHECK(a.debris.at_rear_wall.mass_kg == 0.0);
-  c.particles.position[last][1] = wall_front + 0.1 * s;       // at the front face
+  c.particles.position[last][1] = wall_front + 0.1 * s;  // at the front face
   a = analyse_snapshot(c.particles, frame, PostOptions{});
   const double m = c.particles.mass[last];
   CHECK(a.debris.at_rear_wall.mass_kg == Approx(m).epsilon(1e-14));

@@ -1,7 +1,7 @@
 // Fragments: connected components of unbroken particles within the link distance.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
-#include <algorithm>
 #include "postproc/fragments.hpp"
 #include "postproc/particle_state.hpp"
 #include "synthetic.hpp"
@@ -41,8 +41,10 @@ TEST_CASE("two touching bodies with failed particles between them are two fragme
     // Every failed particle is its own fragment; the rest form exactly two.
     std::size_t multi = 0;
     for (const auto& f : fr.fragments) {
-      if (f.particles > 1) ++multi;
-      else CHECK(broken[f.first_particle]);
+      if (f.particles > 1)
+        ++multi;
+      else
+        CHECK(broken[f.first_particle]);
     }
     CHECK(multi == 2);
     CHECK(fr.fragments.size() == failed + 2);
@@ -75,7 +77,8 @@ TEST_CASE("without the failed column the touching bodies weld into one fragment"
   CHECK(same_body.fragments.size() == 2);
 }
 
-TEST_CASE("a one-particle crack separates at the default link factor, full support bridges it", "[unit]") {
+TEST_CASE("a one-particle crack separates at the default link factor, full support bridges it",
+          "[unit]") {
   ParticleSet p = empty_set(Dimension::planar, s);
   const auto all = add_plate(p, 1, 0.0, 3 * s, 5 * s, s);
   for (const auto i : all) {
@@ -119,9 +122,9 @@ TEST_CASE("fragment size and velocity in axisymmetric runs", "[unit]") {
 
 TEST_CASE("fragment ids follow decreasing mass and every particle has one", "[unit]") {
   ParticleSet p = empty_set(Dimension::planar, s);
-  add_plate(p, 1, 0.0, 2 * s, 2 * s, s);                                  // 8 particles
-  add_plate(p, 1, 10 * s, 2 * s, 4 * s, s);                               // 16 particles
-  add_plate(p, 1, 20 * s, 1 * s, 1 * s, s);                               // 2 particles
+  add_plate(p, 1, 0.0, 2 * s, 2 * s, s);     // 8 particles
+  add_plate(p, 1, 10 * s, 2 * s, 4 * s, s);  // 16 particles
+  add_plate(p, 1, 20 * s, 1 * s, 1 * s, s);  // 2 particles
   const auto fr = find_fragments(p, broken_mask(p, 0.9), {1.2, true});
   REQUIRE(fr.fragments.size() == 3);
   CHECK(fr.fragments[0].particles == 16);
@@ -133,7 +136,8 @@ TEST_CASE("fragment ids follow decreasing mass and every particle has one", "[un
   }
 }
 
-TEST_CASE("a composite particle broken in its hoop or out-of-plane damage only counts as broken", "[unit]") {
+TEST_CASE("a composite particle broken in its hoop or out-of-plane damage only counts as broken",
+          "[unit]") {
   // Axisymmetric runs write the hoop component of the composite's damage tensor as damage_z, 3-D
   // runs also damage_xz and damage_yz: each alone at 0.95 breaks the particle (threshold 0.9).
   for (const char* field : {"damage_z", "damage_xz", "damage_yz"}) {

@@ -3,19 +3,19 @@
 // to failure as the projectile diameter grows. The diameters (0.4 mm and 1.2 mm) sit on either
 // side of the flip (between 0.8 and 1.2 mm at the time of writing); the test fails if the
 // post-processor (or the solver) stops telling a crater from a hole, or if a run goes unstable.
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
-#include <unistd.h>
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 
@@ -45,21 +45,24 @@ struct Run {
 
 // Runs the toolchain for one diameter.
 Run run_diameter(const fs::path& root, const std::string& diameter) {
-  const fs::path case_file = fs::path(SPHIELD_SOURCE_DIR) / "tests" / "postproc" / "sphere_plate_wall.toml";
+  const fs::path case_file =
+      fs::path(SPHIELD_SOURCE_DIR) / "tests" / "postproc" / "sphere_plate_wall.toml";
   const fs::path dir = root / diameter;
   fs::create_directories(dir);
   const std::string set = fmt::format("--set 'projectile.diameter=\"{} mm\"'", diameter);
   const std::string log = (dir / "log.txt").string();
-  int rc = shell(fmt::format("'{}' '{}' {} -o '{}' --quiet >> '{}' 2>&1", (bin_dir() / "sphield-layout").string(),
-                             case_file.string(), set, (dir / "layout.h5").string(), log));
+  int rc = shell(fmt::format("'{}' '{}' {} -o '{}' --quiet >> '{}' 2>&1",
+                             (bin_dir() / "sphield-layout").string(), case_file.string(), set,
+                             (dir / "layout.h5").string(), log));
   INFO(slurp(log));
   REQUIRE(rc == 0);
   rc = shell(fmt::format("'{}' '{}' {} --layout '{}' -o '{}' --no-vtk --quiet >> '{}' 2>&1",
                          (bin_dir() / "sphield-solve").string(), case_file.string(), set,
                          (dir / "layout.h5").string(), (dir / "run").string(), log));
   REQUIRE(rc == 0);
-  rc = shell(fmt::format("'{}' '{}' -o '{}' --quiet >> '{}' 2>&1", (bin_dir() / "sphield-post").string(),
-                         (dir / "run").string(), (dir / "run" / "post.json").string(), log));
+  rc = shell(fmt::format("'{}' '{}' -o '{}' --quiet >> '{}' 2>&1",
+                         (bin_dir() / "sphield-post").string(), (dir / "run").string(),
+                         (dir / "run" / "post.json").string(), log));
   REQUIRE(rc == 0);
   return {dir / "run", nlohmann::json::parse(slurp(dir / "run" / "post.json"))};
 }
@@ -76,15 +79,17 @@ nlohmann::json subsampled(const fs::path& run, int step) {
       fs::create_hard_link(files[k], sub / "snapshots" / files[k].filename());
     }
   }
-  const int rc = shell(fmt::format("'{}' '{}' -o '{}' --quiet", (bin_dir() / "sphield-post").string(),
-                                   sub.string(), (sub / "post.json").string()));
+  const int rc =
+      shell(fmt::format("'{}' '{}' -o '{}' --quiet", (bin_dir() / "sphield-post").string(),
+                        sub.string(), (sub / "post.json").string()));
   REQUIRE(rc == 0);
   return nlohmann::json::parse(slurp(sub / "post.json"));
 }
 
 }  // namespace
 
-TEST_CASE("a real run: the verdict flips from none to failure as the projectile grows", "[verification]") {
+TEST_CASE("a real run: the verdict flips from none to failure as the projectile grows",
+          "[verification]") {
   const fs::path root = fs::temp_directory_path() / fmt::format("sphield-post-real-{}", getpid());
   fs::remove_all(root);
   const auto small_run = run_diameter(root, "0.4");
@@ -100,7 +105,8 @@ TEST_CASE("a real run: the verdict flips from none to failure as the projectile 
   // the spacing; both clouds move forward slower than the 5 km/s impact.
   CHECK(large.at("rear_wall").at("failed_fraction").get<double>() >
         small.at("rear_wall").at("failed_fraction").get<double>());
-  if (large.at("failure_mode") == "perforation" && large.at("rear_wall").at("through_path") == true) {
+  if (large.at("failure_mode") == "perforation" &&
+      large.at("rear_wall").at("through_path") == true) {
     CHECK(large.at("rear_wall").at("hole_diameter_m").get<double>() > 0.1e-3);
   }
   CHECK(small.at("rear_wall").at("hole_diameter_m").get<double>() == 0.0);

@@ -1,8 +1,8 @@
 // Rear-wall verdict on synthetic walls: intact, drilled, failed-filled, spalled, bulged, and
 // material behind the wall.
 #include <catch2/catch.hpp>
-
 #include <cmath>
+
 #include "postproc/fragments.hpp"
 #include "postproc/layer_integrity.hpp"
 #include "postproc/particle_state.hpp"
@@ -30,7 +30,8 @@ ParticleSet shield(Dimension d, const std::function<bool(const Vec3d&)>& keep = 
 
 ShieldFrame intact_frame(Dimension d) { return frame_from_particles(shield(d)); }
 
-LayerIntegrity rear_wall(const ParticleSet& p, const ShieldFrame& frame, const PostOptions& o = {}) {
+LayerIntegrity rear_wall(const ParticleSet& p, const ShieldFrame& frame,
+                         const PostOptions& o = {}) {
   const auto broken = broken_mask(p, o.damage_threshold);
   const auto same_body = link_components(p, broken, {o.link_factor, false});
   const auto contact = contact_components(p, o.link_factor);
@@ -51,13 +52,17 @@ TEST_CASE("the frame from the particles finds the layers' faces", "[unit]") {
     CHECK(frame.rear_wall().rear_m == Approx(rear_face).epsilon(1e-12));
     CHECK(frame.rear_wall().reference_rear_axial_m == Approx(rear_face - 0.5 * s).epsilon(1e-12));
     CHECK(frame.bumper().rear_m == Approx(2 * s).epsilon(1e-12));
-    CHECK(frame.rear_wall().half_width_m == Approx(d == Dimension::three_d ? half_width * std::sqrt(2.0) - 0.5 * s * std::sqrt(2.0) + 0.5 * s : half_width).epsilon(1e-12));
+    CHECK(frame.rear_wall().half_width_m ==
+          Approx(d == Dimension::three_d
+                     ? half_width * std::sqrt(2.0) - 0.5 * s * std::sqrt(2.0) + 0.5 * s
+                     : half_width)
+              .epsilon(1e-12));
   }
 }
 
 TEST_CASE("an intact plate: none", "[unit]") {
   for (const auto d : all_dimensions) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const auto p = shield(d);
     const auto r = rear_wall(p, intact_frame(d));
     CHECK(r.mode == FailureMode::none);
@@ -73,8 +78,9 @@ TEST_CASE("an intact plate: none", "[unit]") {
 TEST_CASE("a drilled hole: perforation, diameter within one spacing", "[unit]") {
   for (const auto d : all_dimensions) {
     for (const double diameter : {8 * s, 7.4 * s, 12 * s}) {
-      INFO(sphield::geometry::to_string(d) << " D = " << diameter / s << " s");
-      const auto p = shield(d, [&](const Vec3d& x) { return lateral_distance(d, x) >= 0.5 * diameter; });
+      INFO(sphield::core::to_string(d) << " D = " << diameter / s << " s");
+      const auto p =
+          shield(d, [&](const Vec3d& x) { return lateral_distance(d, x) >= 0.5 * diameter; });
       const auto r = rear_wall(p, intact_frame(d));
       CHECK(r.mode == FailureMode::perforation);
       CHECK(r.through_path);
@@ -89,7 +95,7 @@ TEST_CASE("a drilled hole: perforation, diameter within one spacing", "[unit]") 
 
 TEST_CASE("a hole filled with failed particles: perforation, its diameter", "[unit]") {
   for (const auto d : all_dimensions) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const double diameter = 6 * s;
     auto p = shield(d);
     std::size_t failed = 0;
@@ -110,7 +116,7 @@ TEST_CASE("a hole filled with failed particles: perforation, its diameter", "[un
 
 TEST_CASE("failure that does not go through the thickness is not perforation", "[unit]") {
   for (const auto d : all_dimensions) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     auto p = shield(d);
     // Three of the four rows fail over the central 10 s: a deep crater of broken material.
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -128,15 +134,17 @@ TEST_CASE("failure that does not go through the thickness is not perforation", "
     CHECK(r.damaged_not_failed_fraction == Approx(r.failed_fraction).epsilon(1e-12));
     // ... but the fourth row failing too opens the path.
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.body[i] == 2 && lateral_distance(d, p.position[i]) < 5 * s) set_scalar(p, "failed", i, 1.0);
+      if (p.body[i] == 2 && lateral_distance(d, p.position[i]) < 5 * s)
+        set_scalar(p, "failed", i, 1.0);
     }
     CHECK(rear_wall(p, intact_frame(d)).mode == FailureMode::perforation);
   }
 }
 
-TEST_CASE("a detached spall disk moving off the rear face: detached_spall, its mass exact", "[unit]") {
+TEST_CASE("a detached spall disk moving off the rear face: detached_spall, its mass exact",
+          "[unit]") {
   for (const auto d : {Dimension::planar, Dimension::axisymmetric, Dimension::three_d}) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const auto frame = intact_frame(d);
     const std::size_t ax = static_cast<std::size_t>(axial_axis(d));
     auto in_disk = [&](const Vec3d& x) {
@@ -170,20 +178,21 @@ TEST_CASE("a detached spall disk moving off the rear face: detached_spall, its m
 
 TEST_CASE("rear-wall fragments that have not left are not spall; a plug is perforation", "[unit]") {
   for (const auto d : {Dimension::planar, Dimension::axisymmetric, Dimension::three_d}) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const auto frame = intact_frame(d);
     const std::size_t ax = static_cast<std::size_t>(axial_axis(d));
     // (a) The rear two rows of the central disk cut out by failed particles (a failed row in
     // front of it, a failed ring two spacings wide around it, so
-    // that no diagonal link crosses it on a cubic lattice), moving at 300 m/s but still in place: its centre
-    // has not passed the rear face.
+    // that no diagonal link crosses it on a cubic lattice), moving at 300 m/s but still in place:
+    // its centre has not passed the rear face.
     auto p = shield(d);
     std::vector<std::size_t> disk;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.body[i] != 2) continue;
       const double lat = lateral_distance(d, p.position[i]);
       const double a = p.position[i][ax];
-      if (lat < 5 * s && std::abs(a - (rear_front + 1.5 * s)) < 1e-9) set_scalar(p, "failed", i, 1.0);
+      if (lat < 5 * s && std::abs(a - (rear_front + 1.5 * s)) < 1e-9)
+        set_scalar(p, "failed", i, 1.0);
       if (lat >= 5 * s && lat < 7 * s && a > rear_front + 1 * s) set_scalar(p, "failed", i, 1.0);
       if (lat < 5 * s && a > rear_front + 2 * s) {
         p.velocity[i][ax] = 300.0;
@@ -236,7 +245,7 @@ TEST_CASE("rear-wall fragments that have not left are not spall; a plug is perfo
     r = rear_wall(g, frame);
     CHECK(r.mode == FailureMode::perforation);
     CHECK(r.through_path);
-    CHECK(r.spall_mass_kg > 0.0);  // the plug is also a fragment that left the rear face
+    CHECK(r.spall_mass_kg > 0.0);      // the plug is also a fragment that left the rear face
     CHECK(r.hole_diameter_m > 5 * s);  // the hole is the ring's outer edge: 10 s
     CHECK(r.hole_diameter_m < 11 * s);
   }
@@ -244,12 +253,14 @@ TEST_CASE("rear-wall fragments that have not left are not spall; a plug is perfo
 
 TEST_CASE("a bulged wall: its deflection, and debris in its crater does not count", "[unit]") {
   for (const auto d : all_dimensions) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const auto frame = intact_frame(d);
     const std::size_t ax = static_cast<std::size_t>(axial_axis(d));
     const double bulge = 6 * s;  // more than the thickness: the crater floor is past the rear face
     const double radius = 18 * s;
-    auto shift = [&](double lat) { return lat < radius ? bulge * (1 - lat * lat / (radius * radius)) : 0.0; };
+    auto shift = [&](double lat) {
+      return lat < radius ? bulge * (1 - lat * lat / (radius * radius)) : 0.0;
+    };
     auto p = shield(d);
     double expected = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -265,7 +276,10 @@ TEST_CASE("a bulged wall: its deflection, and debris in its crater does not coun
     for (const double x : {0.5 * s, 1.5 * s}) {
       Vec3d pos{x, 0, 0};
       pos[ax] = rear_face + 1.35 * s;
-      add_particle(p, 0, pos, Vec3d{0, d == Dimension::three_d ? 0.0 : 100.0, d == Dimension::three_d ? 100.0 : 0.0}, s);
+      add_particle(
+          p, 0, pos,
+          Vec3d{0, d == Dimension::three_d ? 0.0 : 100.0, d == Dimension::three_d ? 100.0 : 0.0},
+          s);
     }
     const auto r = rear_wall(p, frame);
     CHECK(r.max_deflection_m == Approx(expected).epsilon(1e-12));
@@ -276,7 +290,7 @@ TEST_CASE("a bulged wall: its deflection, and debris in its crater does not coun
 
 TEST_CASE("material behind an intact-looking wall: perforation", "[unit]") {
   for (const auto d : all_dimensions) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const auto frame = intact_frame(d);
     const std::size_t ax = static_cast<std::size_t>(axial_axis(d));
     auto p = shield(d);

@@ -4,9 +4,8 @@
 // checkpoint; bad thread and step counts are refused; a SIGKILLed run resumes bit for bit; a
 // write failure (file-size limit, and a full tmpfs where this machine lets the test mount one)
 // is one line and exit status 1, keeps the last checkpoint and leaves no temporary file.
-#include <catch2/catch.hpp>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
@@ -14,19 +13,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
-#include "geometry/particle_file.hpp"
+#include "core/particle_file.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -38,7 +36,8 @@ fs::path bin(const char* name) {
   return fs::path(SPHIELD_BINARY_DIR) / "bin" / name;
 }
 
-const fs::path case_file = fs::path(SPHIELD_SOURCE_DIR) / "tests" / "postproc" / "sphere_plate_wall.toml";
+const fs::path case_file =
+    fs::path(SPHIELD_SOURCE_DIR) / "tests" / "postproc" / "sphere_plate_wall.toml";
 
 std::string slurp(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);
@@ -112,7 +111,8 @@ struct Scratch {
 
 /// The case overrides of these tests: coarse, short, frequent snapshots.
 std::vector<std::string> sets(const std::string& end_us, const std::string& every_us = "0.1") {
-  return {"--set", "case.spacing=\"0.2 mm\"", "--set", "case.end_time=\"" + end_us + " us\"",
+  return {"--set", "case.spacing=\"0.2 mm\"",
+          "--set", "case.end_time=\"" + end_us + " us\"",
           "--set", "output.snapshot_every=\"" + every_us + " us\""};
 }
 
@@ -122,18 +122,20 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 }
 
 /// sphield-layout of the case into file (the overrides that matter for the layout).
-void make_layout(const fs::path& file, const fs::path& log, const std::vector<std::string>& extra = {}) {
-  const auto r = run(concat({bin("sphield-layout").string(), case_file.string(), "-o", file.string(), "-q",
-                             "--set", "case.spacing=\"0.2 mm\""},
+void make_layout(const fs::path& file, const fs::path& log,
+                 const std::vector<std::string>& extra = {}) {
+  const auto r = run(concat({bin("sphield-layout").string(), case_file.string(), "-o",
+                             file.string(), "-q", "--set", "case.spacing=\"0.2 mm\""},
                             extra),
                      log);
   INFO(r.output);
   REQUIRE(r.status == 0);
 }
 
-std::vector<std::string> solve(const fs::path& layout, const fs::path& dir, const std::vector<std::string>& s) {
-  return concat({bin("sphield-solve").string(), case_file.string(), "--layout", layout.string(), "-o",
-                 dir.string(), "--quiet", "--no-vtk"},
+std::vector<std::string> solve(const fs::path& layout, const fs::path& dir,
+                               const std::vector<std::string>& s) {
+  return concat({bin("sphield-solve").string(), case_file.string(), "--layout", layout.string(),
+                 "-o", dir.string(), "--quiet", "--no-vtk"},
                 s);
 }
 
@@ -152,11 +154,13 @@ std::vector<fs::path> temporaries(const fs::path& dir) {
   return out;
 }
 
-nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(slurp(dir / "summary.json")); }
+nlohmann::json summary(const fs::path& dir) {
+  return nlohmann::json::parse(slurp(dir / "summary.json"));
+}
 
 void check_same_particles(const fs::path& a, const fs::path& b) {
-  const auto p = sphield::geometry::read_particle_file(a);
-  const auto q = sphield::geometry::read_particle_file(b);
+  const auto p = sphield::core::read_particle_file(a);
+  const auto q = sphield::core::read_particle_file(b);
   CHECK(p.time_s == q.time_s);
   REQUIRE(p.size() == q.size());
   CHECK(p.position == q.position);  // bit for bit
@@ -170,8 +174,10 @@ void check_same_particles(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
-TEST_CASE("sphield-solve and sphield-layout refuse bad counts, a layout of another case, outputs "
-          "that are inputs", "[unit][integrity]") {
+TEST_CASE(
+    "sphield-solve and sphield-layout refuse bad counts, a layout of another case, outputs "
+    "that are inputs",
+    "[unit][integrity]") {
   Scratch s("refuse");
   const fs::path layout = s / "layout.h5";
   make_layout(layout, s / "log.txt");
@@ -179,14 +185,16 @@ TEST_CASE("sphield-solve and sphield-layout refuse bad counts, a layout of anoth
 
   SECTION("thread and step counts out of range") {
     for (const char* threads : {"100000", "0", "-1"}) {
-      const auto r = run(concat(solve(layout, dir, sets("0.2")), {"--threads", threads}), s / "log.txt");
+      const auto r =
+          run(concat(solve(layout, dir, sets("0.2")), {"--threads", threads}), s / "log.txt");
       INFO(r.output);
       CHECK(r.status == 2);
       CHECK(r.one_error_line());
       CHECK_THAT(r.output, Contains("--threads") && Contains(threads));
     }
     for (const char* steps : {"0", "-1"}) {
-      const auto r = run(concat(solve(layout, dir, sets("0.2")), {"--max-steps", steps}), s / "log.txt");
+      const auto r =
+          run(concat(solve(layout, dir, sets("0.2")), {"--max-steps", steps}), s / "log.txt");
       INFO(r.output);
       CHECK(r.status == 2);
       CHECK(r.one_error_line());
@@ -195,9 +203,10 @@ TEST_CASE("sphield-solve and sphield-layout refuse bad counts, a layout of anoth
     CHECK_FALSE(fs::exists(dir));
   }
   SECTION("a case that differs from the layout's in velocity and a gap") {
-    const auto r = run(concat(solve(layout, dir, sets("0.2")),
-                              {"--set", "projectile.velocity=\"1 km/s\"", "--set", "layer.2.gap=\"2 mm\""}),
-                       s / "log.txt");
+    const auto r =
+        run(concat(solve(layout, dir, sets("0.2")),
+                   {"--set", "projectile.velocity=\"1 km/s\"", "--set", "layer.2.gap=\"2 mm\""}),
+            s / "log.txt");
     INFO(r.output);
     CHECK(r.status == 2);
     CHECK(r.one_error_line());
@@ -208,7 +217,7 @@ TEST_CASE("sphield-solve and sphield-layout refuse bad counts, a layout of anoth
   }
   SECTION("a layout without a fingerprint (an older sphield-layout's)") {
     const fs::path old = s / "old.h5";
-    sphield::geometry::write_particle_file(old, sphield::geometry::read_particle_file(layout));
+    sphield::core::write_particle_file(old, sphield::core::read_particle_file(layout));
     const auto r = run(solve(old, dir, sets("0.2")), s / "log.txt");
     CHECK(r.status == 2);
     CHECK(r.one_error_line());
@@ -218,13 +227,15 @@ TEST_CASE("sphield-solve and sphield-layout refuse bad counts, a layout of anoth
     const fs::path copy = s / "case.toml";
     fs::copy_file(case_file, copy);
     const std::string before = slurp(copy);
-    auto r = run({bin("sphield-layout").string(), copy.string(), "-o", copy.string()}, s / "log.txt");
+    auto r =
+        run({bin("sphield-layout").string(), copy.string(), "-o", copy.string()}, s / "log.txt");
     CHECK(r.status == 2);
     CHECK(r.one_error_line());
     CHECK_THAT(r.output, Contains("is the input CASE"));
     CHECK(slurp(copy) == before);
     fs::create_hard_link(copy, s / "link.toml");  // same inode, other name
-    r = run({bin("sphield-layout").string(), copy.string(), "-o", (s / "link.toml").string()}, s / "log.txt");
+    r = run({bin("sphield-layout").string(), copy.string(), "-o", (s / "link.toml").string()},
+            s / "log.txt");
     CHECK(r.status == 2);
     CHECK(slurp(copy) == before);
     r = run({bin("sphield-layout").string(), copy.string(), "-o", s.dir.string()}, s / "log.txt");
@@ -234,8 +245,10 @@ TEST_CASE("sphield-solve and sphield-layout refuse bad counts, a layout of anoth
   }
 }
 
-TEST_CASE("a run directory holds one run: refused when not empty, --overwrite clears it, post "
-          "refuses stale snapshots, a restart must keep the case", "[verification][integrity]") {
+TEST_CASE(
+    "a run directory holds one run: refused when not empty, --overwrite clears it, post "
+    "refuses stale snapshots, a restart must keep the case",
+    "[verification][integrity]") {
   Scratch s("one-run");
   const fs::path layout = s / "layout.h5";
   make_layout(layout, s / "log.txt");
@@ -254,7 +267,8 @@ TEST_CASE("a run directory holds one run: refused when not empty, --overwrite cl
   CHECK(slurp(dir / "summary.json") == first_summary);
 
   // A restart with another projectile: refused, naming the key.
-  r = run(concat(restart(dir, sets("0.6")), {"--set", "projectile.diameter=\"1 mm\""}), s / "log.txt");
+  r = run(concat(restart(dir, sets("0.6")), {"--set", "projectile.diameter=\"1 mm\""}),
+          s / "log.txt");
   CHECK(r.status == 2);
   CHECK(r.one_error_line());
   CHECK_THAT(r.output, Contains("projectile.diameter = 0.001 m (checkpoint: 0.0008 m)"));
@@ -288,8 +302,10 @@ TEST_CASE("a run directory holds one run: refused when not empty, --overwrite cl
   CHECK(fs::exists(dir / "snapshots" / "000002.h5"));
 }
 
-TEST_CASE("a run killed with SIGKILL resumes with --restart to the uninterrupted run's final "
-          "snapshot, bit for bit", "[verification][integrity]") {
+TEST_CASE(
+    "a run killed with SIGKILL resumes with --restart to the uninterrupted run's final "
+    "snapshot, bit for bit",
+    "[verification][integrity]") {
   Scratch s("sigkill");
   const fs::path layout = s / "layout.h5";
   make_layout(layout, s / "log.txt");
@@ -303,7 +319,8 @@ TEST_CASE("a run killed with SIGKILL resumes with --restart to the uninterrupted
   const fs::path killed = s / "killed";
   const pid_t pid = spawn(solve(layout, killed, case_sets), s / "killed.log");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!fs::exists(killed / "snapshots" / "000002.h5") && std::chrono::steady_clock::now() < deadline) {
+  while (!fs::exists(killed / "snapshots" / "000002.h5") &&
+         std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   kill(pid, SIGKILL);
@@ -318,22 +335,25 @@ TEST_CASE("a run killed with SIGKILL resumes with --restart to the uninterrupted
   check_same_particles(whole / "snapshots" / "000006.h5", killed / "snapshots" / "000006.h5");
   CHECK(summary(killed).at("steps") == summary(whole).at("steps"));
   CHECK(temporaries(killed).empty());
-  r = run({bin("sphield-post").string(), killed.string(), "-o", (killed / "post.json").string(), "--quiet"},
+  r = run({bin("sphield-post").string(), killed.string(), "-o", (killed / "post.json").string(),
+           "--quiet"},
           s / "post.log");
   INFO(r.output);
   CHECK(r.status == 0);  // every snapshot, before and after the kill, is of one run
 }
 
-TEST_CASE("a write failure is one line and exit status 1, keeps the last checkpoint and leaves no "
-          "temporary file", "[verification][integrity]") {
+TEST_CASE(
+    "a write failure is one line and exit status 1, keeps the last checkpoint and leaves no "
+    "temporary file",
+    "[verification][integrity]") {
   Scratch s("disk-full");
   const fs::path layout = s / "layout.h5";
   make_layout(layout, s / "log.txt");
 
   SECTION("a file-size limit (EFBIG): deterministic, on every machine") {
     // sphield-layout: the layout does not fit.
-    auto r = run({bin("sphield-layout").string(), case_file.string(), "-o", (s / "big.h5").string(), "-q",
-                  "--set", "case.spacing=\"0.2 mm\""},
+    auto r = run({bin("sphield-layout").string(), case_file.string(), "-o", (s / "big.h5").string(),
+                  "-q", "--set", "case.spacing=\"0.2 mm\""},
                  s / "log.txt", 4096);
     INFO(r.output);
     CHECK(r.signal == 0);
@@ -356,7 +376,8 @@ TEST_CASE("a write failure is one line and exit status 1, keeps the last checkpo
     CHECK(r.signal == 0);
     CHECK(r.status == 1);
     CHECK(r.one_error_line());
-    CHECK_THAT(r.output, Contains("checkpoint.h5") && Contains("File too large") && Contains("kept"));
+    CHECK_THAT(r.output,
+               Contains("checkpoint.h5") && Contains("File too large") && Contains("kept"));
     CHECK(slurp(dir / "checkpoint.h5") == checkpoint);  // the last good checkpoint, untouched
     CHECK(temporaries(dir).empty());
     // ... and the run continues from it once there is room.
@@ -369,8 +390,9 @@ TEST_CASE("a write failure is one line and exit status 1, keeps the last checkpo
     const fs::path mnt = s / "tmpfs";
     fs::create_directories(mnt);
     if (geteuid() != 0 || mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=512k") != 0) {
-      WARN("cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN); the file-size-limit section "
-           "covers write failures");
+      WARN(
+          "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN); the file-size-limit section "
+          "covers write failures");
       return;
     }
     struct Unmount {
@@ -388,9 +410,10 @@ TEST_CASE("a write failure is one line and exit status 1, keeps the last checkpo
     CHECK(temporaries(dir).empty());
     // The checkpoint left behind is whole: a restart from it (into a folder with room) runs.
     const fs::path elsewhere = s / "continued";
-    r = run({bin("sphield-solve").string(), case_file.string(), "--restart", (dir / "checkpoint.h5").string(),
-             "-o", elsewhere.string(), "--quiet", "--no-vtk", "--max-steps", "2", "--set", "case.spacing=\"0.2 mm\"",
-             "--set", "case.end_time=\"1 us\"", "--set", "output.snapshot_every=\"0.05 us\""},
+    r = run({bin("sphield-solve").string(), case_file.string(), "--restart",
+             (dir / "checkpoint.h5").string(), "-o", elsewhere.string(), "--quiet", "--no-vtk",
+             "--max-steps", "2", "--set", "case.spacing=\"0.2 mm\"", "--set",
+             "case.end_time=\"1 us\"", "--set", "output.snapshot_every=\"0.05 us\""},
             s / "log.txt");
     INFO(r.output);
     CHECK(r.status == 0);

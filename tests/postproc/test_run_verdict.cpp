@@ -1,8 +1,7 @@
 // The verdict over a run's snapshots: cadence independence, transitions, post.json keys, the
 // damage map.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "postproc/damage_map.hpp"
 #include "postproc/post_report.hpp"
@@ -43,7 +42,7 @@ std::vector<int> every(int step, int n) {
 
 TEST_CASE("the verdict does not depend on the snapshot cadence", "[unit]") {
   for (const auto d : {Dimension::planar, Dimension::axisymmetric}) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     const SequenceSpec spec;
     const auto full = analyse(d, spec, every(1, spec.snapshots));
     REQUIRE(full.verdict.failure_mode == FailureMode::perforation);
@@ -112,23 +111,26 @@ TEST_CASE("the debris cloud reference is the last free-flight snapshot", "[unit]
   CHECK(d.particles == 5);
   CHECK(d.leading_edge_velocity_m_s == 4000.0);
   CHECK(d.radial_velocity_m_s == 400.0);
-  CHECK(a.verdict.peak_debris_mass_at_rear_wall_kg == Approx(d.mass_kg).epsilon(1e-14));  // all five arrive
+  CHECK(a.verdict.peak_debris_mass_at_rear_wall_kg ==
+        Approx(d.mass_kg).epsilon(1e-14));  // all five arrive
 }
 
 TEST_CASE("post.json carries the keys of DESIGN.md", "[unit]") {
   const auto frame = frame_from_particles(make_snapshot(Dimension::axisymmetric, {}, 0));
   const auto a = analyse(Dimension::axisymmetric, SequenceSpec{}, every(1, 13));
-  const auto j = post_json(a.verdict, a.snapshots, frame, PostOptions{}, RunInfo{"test", {}, "completed"});
+  const auto j =
+      post_json(a.verdict, a.snapshots, frame, PostOptions{}, RunInfo{"test", {}, "completed"});
   CHECK(j.at("perforated").is_boolean());
   CHECK(j.at("perforated").get<bool>());
   CHECK(j.at("failure_mode").get<std::string>() == "perforation");
-  for (const char* key : {"failed_fraction", "hole_diameter_m", "spall_mass_kg", "max_deflection_m"}) {
+  for (const char* key :
+       {"failed_fraction", "hole_diameter_m", "spall_mass_kg", "max_deflection_m"}) {
     INFO(key);
     CHECK(j.at("rear_wall").at(key).is_number());
   }
   CHECK(j.at("rear_wall").at("hole_diameter_m").get<double>() == Approx(8 * s).epsilon(1e-12));
-  for (const char* key : {"mass_kg", "fragments", "leading_edge_velocity_m_s", "radial_velocity_m_s",
-                          "half_angle_deg"}) {
+  for (const char* key : {"mass_kg", "fragments", "leading_edge_velocity_m_s",
+                          "radial_velocity_m_s", "half_angle_deg"}) {
     INFO(key);
     CHECK(j.at("debris_cloud").at(key).is_number());
   }
@@ -142,20 +144,20 @@ TEST_CASE("post.json carries the keys of DESIGN.md", "[unit]") {
   CHECK(j.at("failure_time_s").get<double>() == Approx(7e-6).epsilon(1e-12));
   CHECK(j.at("solver_status") == "completed");
   CHECK(j.at("sphield_version") == "test");
-  CHECK(j.at("git_revision") == sphield::geometry::git_revision());
+  CHECK(j.at("git_revision") == sphield::core::git_revision());
 }
 
 TEST_CASE("RunInfo carries this build's version and git revision by default", "[unit]") {
   const RunInfo info;
   CHECK(info.version == SPHIELD_VERSION);
-  CHECK(info.version == sphield::geometry::sphield_version());
-  CHECK(info.git_revision == sphield::geometry::git_revision());
+  CHECK(info.version == sphield::core::sphield_version());
+  CHECK(info.git_revision == sphield::core::git_revision());
   CHECK_FALSE(info.git_revision.empty());  // "unknown" outside a git checkout, never empty
 }
 
 TEST_CASE("the damage map bins the rear wall's failure by lateral position", "[unit]") {
   for (const auto d : {Dimension::planar, Dimension::axisymmetric}) {
-    INFO(sphield::geometry::to_string(d));
+    INFO(sphield::core::to_string(d));
     auto p = make_snapshot(d, {13, 0, -1}, 0);
     const auto frame = frame_from_particles(p);
     // Also damage (not failure) of 0.5 in the ring 4 s .. 5 s.

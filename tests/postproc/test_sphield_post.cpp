@@ -1,22 +1,23 @@
-// sphield-post on a run directory synthesised with geometry::write_particle_file: post.json's
+// sphield-post on a run directory synthesised with core::write_particle_file: post.json's
 // keys and values, the post/ files, and the command-line contract.
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-#include "geometry/build_info.hpp"
-#include "geometry/case.hpp"
-#include "geometry/particle_file.hpp"
+
+#include "core/build_info.hpp"
+#include "core/case.hpp"
+#include "core/particle_file.hpp"
 #include "sequence.hpp"
 
 using namespace sphield::postproc;
@@ -60,7 +61,8 @@ snapshot_every = "1 us"
 )";
 
 fs::path binary() {
-  if (const char* dir = std::getenv("SPHIELD_BIN"); dir && *dir) return fs::path(dir) / "sphield-post";
+  if (const char* dir = std::getenv("SPHIELD_BIN"); dir && *dir)
+    return fs::path(dir) / "sphield-post";
   return fs::path(SPHIELD_BINARY_DIR) / "bin" / "sphield-post";
 }
 
@@ -95,7 +97,7 @@ fs::path make_run(const fs::path& root, const SequenceSpec& spec) {
   for (int k = 0; k < spec.snapshots; ++k) {
     auto p = make_snapshot(Dimension::axisymmetric, spec, k);
     p.case_toml = case_text;
-    sphield::geometry::write_particle_file(run_dir / "snapshots" / fmt::format("{:06d}.h5", k), p);
+    sphield::core::write_particle_file(run_dir / "snapshots" / fmt::format("{:06d}.h5", k), p);
   }
   std::ofstream(run_dir / "summary.json") << R"({"status": "completed"})";
   return run_dir;
@@ -117,7 +119,7 @@ struct Scratch {
 }  // namespace
 
 TEST_CASE("the synthetic case is a valid case with the snapshots' geometry", "[unit]") {
-  const auto c = sphield::geometry::read_case_text(case_text, "synthetic.toml");
+  const auto c = sphield::core::read_case_text(case_text, "synthetic.toml");
   REQUIRE(c.layers.size() == 2);
   CHECK(c.layers[1].front_m == Approx(12e-3).epsilon(1e-12));
   const auto frame = frame_from_case(c, make_snapshot(Dimension::axisymmetric, {}, 0));
@@ -128,8 +130,8 @@ TEST_CASE("the synthetic case is a valid case with the snapshots' geometry", "[u
 TEST_CASE("sphield-post on a synthesised run directory", "[unit]") {
   Scratch scratch("run");
   const fs::path run_dir = make_run(scratch.dir, SequenceSpec{});
-  const auto r = run(fmt::format("'{}' -o '{}'", run_dir.string(), (run_dir / "post.json").string()),
-                     scratch.dir);
+  const auto r = run(
+      fmt::format("'{}' -o '{}'", run_dir.string(), (run_dir / "post.json").string()), scratch.dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.out.find("perforation") != std::string::npos);  // the summary table
@@ -147,7 +149,8 @@ TEST_CASE("sphield-post on a synthesised run directory", "[unit]") {
   CHECK(dc.at("fragments").get<int>() >= 1);
   CHECK(dc.at("leading_edge_velocity_m_s").get<double>() == 4000.0);
   CHECK(dc.at("radial_velocity_m_s").get<double>() == 400.0);
-  CHECK(dc.at("half_angle_deg").get<double>() == Approx(std::atan(0.1) * 180 / std::numbers::pi).epsilon(1e-12));
+  CHECK(dc.at("half_angle_deg").get<double>() ==
+        Approx(std::atan(0.1) * 180 / std::numbers::pi).epsilon(1e-12));
   CHECK(j.at("time_series").size() == 13);
   CHECK(j.at("snapshots") == 13);
   CHECK(j.at("warnings").empty());  // the frame came from the case text
@@ -155,11 +158,12 @@ TEST_CASE("sphield-post on a synthesised run directory", "[unit]") {
   // Provenance: this build's version and revision (was written empty before).
   CHECK(j.at("sphield_version") == SPHIELD_VERSION);
   CHECK_FALSE(j.at("sphield_version").get<std::string>().empty());
-  CHECK(j.at("git_revision") == sphield::geometry::git_revision());
+  CHECK(j.at("git_revision") == sphield::core::git_revision());
   CHECK_FALSE(j.at("git_revision").get<std::string>().empty());
 
   const std::string csv = slurp(run_dir / "post" / "fragments.csv");
-  CHECK(csv.rfind("id,mass_kg,velocity_x_m_s,velocity_y_m_s,velocity_z_m_s,speed_m_s,size_m,body", 0) == 0);
+  CHECK(csv.rfind("id,mass_kg,velocity_x_m_s,velocity_y_m_s,velocity_z_m_s,speed_m_s,size_m,body",
+                  0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') >= 3);
   CHECK(fs::file_size(run_dir / "post" / "fragments.vtu") > 1000);
   const std::string map = slurp(run_dir / "post" / "rear_wall_damage.csv");
@@ -172,8 +176,9 @@ TEST_CASE("sphield-post thresholds change the verdict as documented", "[unit]") 
   spec.hole_from = -1;
   spec.spall_from = 4;
   const fs::path run_dir = make_run(scratch.dir, spec);
-  auto r = run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), (run_dir / "post.json").string()),
-               scratch.dir);
+  auto r =
+      run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), (run_dir / "post.json").string()),
+          scratch.dir);
   REQUIRE(r.status == 0);
   CHECK(r.out.empty());
   auto j = nlohmann::json::parse(slurp(run_dir / "post.json"));
@@ -202,17 +207,20 @@ TEST_CASE("sphield-post's command-line contract", "[unit]") {
   r = run("--version", scratch.dir);
   CHECK(r.status == 0);
   CHECK(r.out.find("sphield-post") != std::string::npos);
-  r = run(fmt::format("'{}' -o '{}'", (scratch.dir / "missing").string(), (scratch.dir / "p.json").string()),
+  r = run(fmt::format("'{}' -o '{}'", (scratch.dir / "missing").string(),
+                      (scratch.dir / "p.json").string()),
           scratch.dir);
   CHECK(r.status == 2);
   CHECK(one_error_line(r));
   fs::create_directories(scratch.dir / "empty");
-  r = run(fmt::format("'{}' -o '{}'", (scratch.dir / "empty").string(), (scratch.dir / "p.json").string()),
+  r = run(fmt::format("'{}' -o '{}'", (scratch.dir / "empty").string(),
+                      (scratch.dir / "p.json").string()),
           scratch.dir);
   CHECK(r.status == 2);
   CHECK(one_error_line(r));
   CHECK(r.err.find("no snapshots") != std::string::npos);
-  r = run(fmt::format("'{}' -o '{}' --link-factor 0", scratch.dir.string(), (scratch.dir / "p.json").string()),
+  r = run(fmt::format("'{}' -o '{}' --link-factor 0", scratch.dir.string(),
+                      (scratch.dir / "p.json").string()),
           scratch.dir);
   CHECK(r.status == 2);
   CHECK(one_error_line(r));
@@ -226,7 +234,8 @@ TEST_CASE("sphield-post's command-line contract", "[unit]") {
   // A snapshot that is not HDF5.
   fs::create_directories(scratch.dir / "bad" / "snapshots");
   std::ofstream(scratch.dir / "bad" / "snapshots" / "000000.h5") << "not hdf5";
-  r = run(fmt::format("'{}' -o '{}'", (scratch.dir / "bad").string(), (scratch.dir / "p.json").string()),
+  r = run(fmt::format("'{}' -o '{}'", (scratch.dir / "bad").string(),
+                      (scratch.dir / "p.json").string()),
           scratch.dir);
   CHECK(r.status == 2);
   CHECK(one_error_line(r));
@@ -238,22 +247,25 @@ TEST_CASE("sphield-post refuses non-finite state instead of reading it as undama
   Scratch scratch("nan");
   const fs::path run_dir = make_run(scratch.dir, SequenceSpec{});
   const fs::path last = run_dir / "snapshots" / "000012.h5";
-  auto p = sphield::geometry::read_particle_file(last);
+  auto p = sphield::core::read_particle_file(last);
   for (auto& v : p.scalars.at("volume_damage")) v = std::nan("");
-  sphield::geometry::write_particle_file(last, p);
-  const auto r = run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), (run_dir / "post.json").string()),
-                     scratch.dir);
+  sphield::core::write_particle_file(last, p);
+  const auto r =
+      run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), (run_dir / "post.json").string()),
+          scratch.dir);
   CHECK(r.status == 2);
-  CHECK_THAT(r.err, Catch::Contains("000012.h5") && Catch::Contains("/particles/volume_damage[0]") &&
+  CHECK_THAT(r.err, Catch::Contains("000012.h5") &&
+                        Catch::Contains("/particles/volume_damage[0]") &&
                         Catch::Contains("must be finite"));
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   CHECK_FALSE(fs::exists(run_dir / "post.json"));
 
   p.scalars.at("volume_damage").assign(p.size(), 0.0);
   p.mass[3] = -1e-6;  // a negative mass (as from a damaged layout)
-  sphield::geometry::write_particle_file(last, p);
-  const auto m = run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), (run_dir / "post.json").string()),
-                     scratch.dir);
+  sphield::core::write_particle_file(last, p);
+  const auto m =
+      run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), (run_dir / "post.json").string()),
+          scratch.dir);
   CHECK(m.status == 2);
   CHECK_THAT(m.err, Catch::Contains("/particles/mass[3]") && Catch::Contains("> 0"));
 }
@@ -262,11 +274,11 @@ TEST_CASE("sphield-post refuses a snapshot of another run in the run directory",
   Scratch scratch("stale");
   const fs::path run_dir = make_run(scratch.dir, SequenceSpec{});
   // Tag the snapshots as one run's, as sphield-solve does, with summary.json naming it.
-  sphield::geometry::ParticleFileOptions ours;
+  sphield::core::ParticleFileOptions ours;
   ours.root_text["run_id"] = "00000000000000aa";
   for (int k = 0; k < 13; ++k) {
     const fs::path f = run_dir / "snapshots" / fmt::format("{:06d}.h5", k);
-    sphield::geometry::write_particle_file(f, sphield::geometry::read_particle_file(f), ours);
+    sphield::core::write_particle_file(f, sphield::core::read_particle_file(f), ours);
   }
   std::ofstream(run_dir / "summary.json")
       << R"({"status": "completed", "run_id": "00000000000000aa", "snapshots": 13})";
@@ -281,10 +293,10 @@ TEST_CASE("sphield-post refuses a snapshot of another run in the run directory",
     CHECK_THAT(r.err, Catch::Contains("000013.h5") && Catch::Contains("earlier run"));
   }
   SECTION("a snapshot of another run under one of this run's names") {
-    sphield::geometry::ParticleFileOptions theirs;
+    sphield::core::ParticleFileOptions theirs;
     theirs.root_text["run_id"] = "00000000000000bb";
     const fs::path f = run_dir / "snapshots" / "000000.h5";
-    sphield::geometry::write_particle_file(f, sphield::geometry::read_particle_file(f), theirs);
+    sphield::core::write_particle_file(f, sphield::core::read_particle_file(f), theirs);
     const auto r = run(args, scratch.dir);
     CHECK(r.status == 2);
     CHECK_THAT(r.err, Catch::Contains("000000.h5") && Catch::Contains("00000000000000bb") &&
@@ -297,9 +309,11 @@ TEST_CASE("sphield-post -o may not be one of its inputs nor a folder", "[unit]")
   const fs::path run_dir = make_run(scratch.dir, SequenceSpec{});
   const std::string summary = slurp(run_dir / "summary.json");
   const std::string snapshot = slurp(run_dir / "snapshots" / "000003.h5");
-  for (const fs::path& out : {run_dir / "summary.json", run_dir / "snapshots" / "000003.h5", run_dir}) {
+  for (const fs::path& out :
+       {run_dir / "summary.json", run_dir / "snapshots" / "000003.h5", run_dir}) {
     INFO(out);
-    const auto r = run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), out.string()), scratch.dir);
+    const auto r =
+        run(fmt::format("'{}' -o '{}' --quiet", run_dir.string(), out.string()), scratch.dir);
     CHECK(r.status == 2);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK_THAT(r.err, Catch::Contains("-o"));

@@ -1,15 +1,14 @@
 // Reading the toolchain's outputs (curve.csv, damage maps, run and study folders), the BLE
 // rebuilt from study.json, and the particle scenes the figures draw.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <string>
 
-#include <unistd.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "postproc/shield_frame.hpp"
 #include "reports/ble_curve.hpp"
 #include "reports/particle_render.hpp"
@@ -26,7 +25,8 @@ using namespace sphield::reports::testing;
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("sphield-report-inputs-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("sphield-report-inputs-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -49,16 +49,20 @@ TEST_CASE("curve.csv is read by column name, empty fields are missing values", "
   CHECK_FALSE(rows[1].lower_m);
   CHECK(*rows[1].ble_diameter_m == Approx(0.0031));
 
-  write_text(dir / "bad.csv", "velocity_m_s,angle_deg,critical_diameter_m,lower_m,upper_m,runs,ble_diameter_m\n3000,0,x,,,1,\n");
-  CHECK_THROWS_WITH(read_curve_csv(dir / "bad.csv"), Catch::Contains("bad.csv:2") && Catch::Contains("critical_diameter_m"));
+  write_text(dir / "bad.csv",
+             "velocity_m_s,angle_deg,critical_diameter_m,lower_m,upper_m,runs,ble_diameter_m\n3000,"
+             "0,x,,,1,\n");
+  CHECK_THROWS_WITH(read_curve_csv(dir / "bad.csv"),
+                    Catch::Contains("bad.csv:2") && Catch::Contains("critical_diameter_m"));
   write_text(dir / "short.csv", "velocity_m_s,angle_deg\n3000,0\n");
-  CHECK_THROWS_AS(read_curve_csv(dir / "short.csv"), sphield::geometry::InputError);
+  CHECK_THROWS_AS(read_curve_csv(dir / "short.csv"), sphield::core::InputError);
   fs::remove_all(dir);
 }
 
 TEST_CASE("a run directory without post.json or snapshots says what is missing", "[unit]") {
   const fs::path dir = temp_dir("run");
-  write_text(dir / "summary.json", R"({"status": "failed: time step below min_dt_s at t = 3 us", "wall_seconds": 4})");
+  write_text(dir / "summary.json",
+             R"({"status": "failed: time step below min_dt_s at t = 3 us", "wall_seconds": 4})");
   const auto run = load_run(dir);
   CHECK(run.summary);
   CHECK_FALSE(run.post);
@@ -69,14 +73,15 @@ TEST_CASE("a run directory without post.json or snapshots says what is missing",
   CHECK_THAT(all, Catch::Contains("post.json is missing"));
   CHECK_THAT(all, Catch::Contains("no particle snapshots"));
   CHECK_THAT(all, Catch::Contains("failed: time step"));
-  CHECK_THROWS_AS(load_run(dir / "nowhere"), sphield::geometry::InputError);
+  CHECK_THROWS_AS(load_run(dir / "nowhere"), sphield::core::InputError);
   fs::remove_all(dir);
 }
 
 TEST_CASE("the damage-map CSV of sphield-post is read by column name", "[unit]") {
   const fs::path dir = temp_dir("map");
   write_text(dir / "m.csv",
-             "lateral_min_m,lateral_max_m,particles,mass_kg,failed_fraction,damaged_fraction,mean_damage,max_damage\n"
+             "lateral_min_m,lateral_max_m,particles,mass_kg,failed_fraction,damaged_fraction,mean_"
+             "damage,max_damage\n"
              "0,0.0005,4,1e-05,0.5,0.75,0.6,1\n");
   const auto rows = read_damage_map_csv(dir / "m.csv");
   REQUIRE(rows.size() == 1);
@@ -87,8 +92,10 @@ TEST_CASE("the damage-map CSV of sphield-post is read by column name", "[unit]")
   fs::remove_all(dir);
 }
 
-TEST_CASE("the Whipple BLE is rebuilt from study.json and checked against the study's points", "[unit]") {
-  const sphield::studies::WhippleShield shield{1.27e-3, 2713, 0.102, 3.2e-3, 57 * sphield::studies::pa_per_ksi};
+TEST_CASE("the Whipple BLE is rebuilt from study.json and checked against the study's points",
+          "[unit]") {
+  const sphield::studies::WhippleShield shield{1.27e-3, 2713, 0.102, 3.2e-3,
+                                               57 * sphield::studies::pa_per_ksi};
   const double rho_p = 2796;
   StudyInputs study;
   study.study = nlohmann::json{{"ble",
@@ -128,20 +135,24 @@ TEST_CASE("the Whipple BLE is rebuilt from study.json and checked against the st
   CHECK_FALSE(study_ble(none).model);
 }
 
-TEST_CASE("the BLE is rebuilt from study.json's ble.parameters, overrides and k_h included", "[unit]") {
+TEST_CASE("the BLE is rebuilt from study.json's ble.parameters, overrides and k_h included",
+          "[unit]") {
   // A stuffed Whipple whose standoff and K_H were given in [study.ble]: the shield summary
   // (from the layers) does not describe it, the recorded parameters do.
-  const sphield::studies::StuffedWhippleShield shield{15.0, 0.12, 3.2e-3, 2851.0, 57 * sphield::studies::pa_per_ksi, 0.45};
+  const sphield::studies::StuffedWhippleShield shield{
+      15.0, 0.12, 3.2e-3, 2851.0, 57 * sphield::studies::pa_per_ksi, 0.45};
   const double rho_p = 2800;
   nlohmann::json parameters = nlohmann::json::object();
   parameters["projectile_density"] = {{"value", rho_p}, {"unit", "kg/m^3"}};
-  for (const auto& p : sphield::studies::ble_parameters(shield)) parameters[p.name] = {{"value", p.value}, {"unit", p.unit}};
+  for (const auto& p : sphield::studies::ble_parameters(shield))
+    parameters[p.name] = {{"value", p.value}, {"unit", p.unit}};
   StudyInputs study;
-  study.study = nlohmann::json{{"ble",
-                                {{"model", "stuffed_whipple"},
-                                 {"projectile_density_kg_m3", rho_p},
-                                 {"shield", {{"standoff_m", 0.102}, {"rear_wall_thickness_m", 3.2e-3}}},
-                                 {"parameters", parameters}}}};
+  study.study =
+      nlohmann::json{{"ble",
+                      {{"model", "stuffed_whipple"},
+                       {"projectile_density_kg_m3", rho_p},
+                       {"shield", {{"standoff_m", 0.102}, {"rear_wall_thickness_m", 3.2e-3}}},
+                       {"parameters", parameters}}}};
   for (double v : {2000.0, 5000.0, 8000.0}) {
     CurveRow row;
     row.velocity_m_s = v;
@@ -158,7 +169,8 @@ TEST_CASE("the BLE is rebuilt from study.json's ble.parameters, overrides and k_
   CHECK_FALSE(study_ble(study).model);
 }
 
-TEST_CASE("particle scenes: axisymmetric runs are mirrored, 3-D runs sliced, states counted", "[unit]") {
+TEST_CASE("particle scenes: axisymmetric runs are mirrored, 3-D runs sliced, states counted",
+          "[unit]") {
   auto c = whipple_case();
   const auto first = synthetic_snapshot(c, 0);
   const auto frame = sphield::postproc::frame_from_particles(first);
@@ -191,10 +203,11 @@ TEST_CASE("particle scenes: axisymmetric runs are mirrored, 3-D runs sliced, sta
   }
 
   // A 3-D set: only the slice through the axis is drawn.
-  sphield::geometry::ParticleSet p3 = first;
-  p3.dimension = sphield::geometry::Dimension::three_d;
+  sphield::core::ParticleSet p3 = first;
+  p3.dimension = sphield::core::Dimension::three_d;
   for (std::size_t i = 0; i < p3.size(); ++i) {
-    p3.position[i] = {first.position[i][0], (i % 2 == 0 ? 0.25 : 3.0) * c.spacing_m, first.position[i][1]};
+    p3.position[i] = {first.position[i][0], (i % 2 == 0 ? 0.25 : 3.0) * c.spacing_m,
+                      first.position[i][1]};
   }
   const auto frame3 = sphield::postproc::frame_from_particles(p3);
   const auto g3 = scene_geometry(frame3, p3);
@@ -206,11 +219,11 @@ TEST_CASE("particle scenes: axisymmetric runs are mirrored, 3-D runs sliced, sta
 
 TEST_CASE("colour maps and scale bars", "[unit]") {
   const auto low = colour_of(ColourMap::turbo, 0.0), high = colour_of(ColourMap::turbo, 1.0);
-  CHECK(low[2] > low[0]);                  // material at rest: blue
+  CHECK(low[2] > low[0]);  // material at rest: blue
   CHECK(low[2] > low[1]);
   const auto quarter = colour_of(ColourMap::turbo, 0.25);
-  CHECK(quarter[2] > quarter[0]);          // blue side
-  CHECK(high[0] > high[2]);                // dark red
+  CHECK(quarter[2] > quarter[0]);  // blue side
+  CHECK(high[0] > high[2]);        // dark red
   const auto v0 = colour_of(ColourMap::viridis, 0.0), v1 = colour_of(ColourMap::viridis, 1.0);
   CHECK(v0[0] == Approx(0.267).margin(0.02));
   CHECK(v1[1] == Approx(0.906).margin(0.02));

@@ -1,11 +1,10 @@
 // The report's text pieces: escaping, base64, PNG headers, inline SVG, the document writers.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "reports/document.hpp"
 #include "reports/html_writer.hpp"
@@ -19,7 +18,8 @@ using namespace sphield::reports;
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("sphield-report-text-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("sphield-report-text-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -83,7 +83,8 @@ TEST_CASE("inline_svg prefixes ids and their references, not colours", "[unit]")
   const std::string svg =
       "<?xml version=\"1.0\"?>\n<svg width=\"10\" height=\"10\">\n<defs><path id='gpPt0' d='M0,0'/>"
       "<use xlink:href='#gpPt0' id='gpPt1'/><filter id='textbox'/></defs>\n"
-      "<g id=\"gnuplot_canvas\"><use xlink:href='#gpPt1' color='#ff0000'/><text filter='url(#textbox)'>x</text></g></svg>\n";
+      "<g id=\"gnuplot_canvas\"><use xlink:href='#gpPt1' color='#ff0000'/><text "
+      "filter='url(#textbox)'>x</text></g></svg>\n";
   const std::string out = inline_svg(svg, "fig1");
   CHECK(out.rfind("<svg", 0) == 0);
   CHECK(out.find("<?xml") == std::string::npos);
@@ -100,7 +101,8 @@ TEST_CASE("the HTML embeds figures and the Markdown links them", "[unit]") {
   const fs::path dir = temp_dir("doc");
   fs::create_directories(dir / "report_files");
   std::ofstream(dir / "report_files" / "a.png", std::ios::binary) << png_header(4, 3);
-  std::ofstream(dir / "report_files" / "b.svg") << "<?xml version=\"1.0\"?><svg viewBox=\"0 0 1 1\"><g id='p'/></svg>";
+  std::ofstream(dir / "report_files" / "b.svg")
+      << "<?xml version=\"1.0\"?><svg viewBox=\"0 0 1 1\"><g id='p'/></svg>";
   Document doc;
   doc.title = "T <1>";
   doc.heading(2, "Runs", "runs");
@@ -113,7 +115,8 @@ TEST_CASE("the HTML embeds figures and the Markdown links them", "[unit]") {
   t.rows = {{"v3000_a0_d2mm", "2"}, {"a|b", "3"}};
   doc.table(t);
   doc.figure({"a", "Figure A", dir / "report_files" / "a.png", {}, 4, 3});
-  doc.figure({"b", "Figure B", dir / "report_files" / "a.png", dir / "report_files" / "b.svg", 4, 3});
+  doc.figure(
+      {"b", "Figure B", dir / "report_files" / "a.png", dir / "report_files" / "b.svg", 4, 3});
   doc.figure({"c", "Figure C", dir / "report_files" / "missing.png", {}, 4, 3});
   const std::string html = to_html(doc);
   CHECK(html.find("<title>T &lt;1&gt;</title>") != std::string::npos);

@@ -1,7 +1,9 @@
 // Tests for solver/materials/composite_damage (issue 5): the seed's orthotropic damage-tensor
 // model, eqs (9)-(16), at the material-point level.
-#include <catch2/catch.hpp>
+#include <toml++/toml.h>
 
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +11,7 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Dense>
-#include <toml++/toml.h>
-
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "solver/materials/composite_damage.hpp"
 #include "solver/simulation.hpp"
 #include "support.hpp"
@@ -83,10 +82,13 @@ Mat3 strain_tensor(const Vec6& v) {
   return e;
 }
 
-Mat3 stress_of(const MaterialPoint& mp) { return mp.deviatoric_stress - mp.pressure * Mat3::Identity(); }
+Mat3 stress_of(const MaterialPoint& mp) {
+  return mp.deviatoric_stress - mp.pressure * Mat3::Identity();
+}
 
 // One step applying the strain increment deps (engineering Voigt, simulation frame) without spin.
-Vec6 step_strain(const CompositeDamageModel& m, MaterialPoint& mp, const Vec6& deps, double dt, double e = 0) {
+Vec6 step_strain(const CompositeDamageModel& m, MaterialPoint& mp, const Vec6& deps, double dt,
+                 double e = 0) {
   StepInput in;
   in.dt = dt;
   in.velocity_gradient = strain_tensor(deps) / dt;
@@ -97,14 +99,15 @@ Vec6 step_strain(const CompositeDamageModel& m, MaterialPoint& mp, const Vec6& d
 }
 
 // Mixed control from the current state: strain component k prescribed (increment eps_k), the other
-// five stresses brought to `target` by Newton iteration on the strain (Jacobian: the given stiffness).
+// five stresses brought to `target` by Newton iteration on the strain (Jacobian: the given
+// stiffness).
 struct MixedResult {
   Vec6 strain;
   Vec6 stress;
   MaterialPoint state;
 };
-MixedResult mixed_step(const CompositeDamageModel& m, const MaterialPoint& start, int k, double eps_k, const Mat6& jac,
-                       double dt = 1e-6, double e = 0) {
+MixedResult mixed_step(const CompositeDamageModel& m, const MaterialPoint& start, int k,
+                       double eps_k, const Mat6& jac, double dt = 1e-6, double e = 0) {
   Vec6 deps = Vec6::Zero();
   deps(k) = eps_k;
   const Vec6 s_start = to_voigt_stress(stress_of(start));
@@ -166,8 +169,9 @@ TEST_CASE("uniaxial stress along each axis recovers E_x, E_y and nu_xy (eq 9)", 
     CHECK(-rx.strain(2) / eps == Approx(0.28).epsilon(1e-5));  // nu_xz = nu12
     const auto ry = mixed_step(m, mp0, 1, eps, m.local_stiffness());
     CHECK(ry.stress(1) / eps == Approx(11e9).epsilon(1e-5));
-    CHECK(-ry.strain(0) / eps == Approx(0.28 * 11.0 / 126.0).epsilon(1e-5));  // nu_yx = nu_xy E_y / E_x
-    CHECK(-ry.strain(2) / eps == Approx(0.4).epsilon(1e-5));                  // nu32 = nu23 (E3 = E2)
+    CHECK(-ry.strain(0) / eps ==
+          Approx(0.28 * 11.0 / 126.0).epsilon(1e-5));         // nu_yx = nu_xy E_y / E_x
+    CHECK(-ry.strain(2) / eps == Approx(0.4).epsilon(1e-5));  // nu32 = nu23 (E3 = E2)
   }
   SECTION("3-D: x, y, z = laminate 1, 2, 3") {
     const CompositeDamageModel m(ud_params(3));
@@ -211,13 +215,15 @@ TEST_CASE("a rotated lay-up gives the rotated stiffness", "[unit]") {
   CHECK((s - Crot * deps).norm() < 1e-5 * (Crot * deps).norm());
   // Classical off-axis modulus: 1/E_x = c^4/E1 + (1/G12 - 2 nu12/E1) s^2 c^2 + s^4/E2.
   const double c = std::cos(angle), sn = std::sin(angle);
-  const double ex = 1.0 / (std::pow(c, 4) / 126e9 + (1 / 6.6e9 - 2 * 0.28 / 126e9) * sn * sn * c * c +
-                           std::pow(sn, 4) / 11e9);
+  const double ex =
+      1.0 / (std::pow(c, 4) / 126e9 + (1 / 6.6e9 - 2 * 0.28 / 126e9) * sn * sn * c * c +
+             std::pow(sn, 4) / 11e9);
   const auto r = mixed_step(m, fresh_point(1550), 0, 1e-5, Crot);
   CHECK(r.stress(0) / 1e-5 == Approx(ex).epsilon(1e-6));
   // The unrotated model with a 90 deg lay-up is the 0 deg model with x and y exchanged.
   const CompositeDamageModel m90(ud_params(3, kPi / 2));
-  const auto r90 = mixed_step(m90, fresh_point(1550), 1, 1e-5, rotate_stiffness(C0, rotation_about_z(kPi / 2)));
+  const auto r90 =
+      mixed_step(m90, fresh_point(1550), 1, 1e-5, rotate_stiffness(C0, rotation_about_z(kPi / 2)));
   CHECK(r90.stress(1) / 1e-5 == Approx(126e9).epsilon(1e-6));
 }
 
@@ -261,7 +267,9 @@ TEST_CASE("elastic loading and unloading returns to zero stress", "[unit]") {
   CHECK(to_voigt_stress(stress_of(mp)).norm() < 1e-6 * 1e8);
 }
 
-TEST_CASE("damage starts exactly at sigma_t (tension) and sigma_c (compression), not before (eq 15)", "[unit]") {
+TEST_CASE(
+    "damage starts exactly at sigma_t (tension) and sigma_c (compression), not before (eq 15)",
+    "[unit]") {
   // Fibre direction, uniaxial strain in small steps: the effective stress rises linearly.
   auto p = ud_params(3);
   auto& k = p.kinetics[0];
@@ -287,7 +295,8 @@ TEST_CASE("damage starts exactly at sigma_t (tension) and sigma_c (compression),
         REQUIRE(mp.damage_x == 0.0);  // not before
       } else {
         // First damaged step: exact integral of B (s - sigma_t) over the linear path.
-        const double expected = rate * dt * std::pow(s_now - threshold, 2) / (2.0 * (s_now - s_prev));
+        const double expected =
+            rate * dt * std::pow(s_now - threshold, 2) / (2.0 * (s_now - s_prev));
         CHECK(mp.damage_x == Approx(expected).epsilon(1e-6));
         CHECK(mp.damage_x > 0);
         CHECK(s_prev < threshold);
@@ -314,8 +323,10 @@ TEST_CASE("damage starts exactly at sigma_t (tension) and sigma_c (compression),
     for (int i = 0; i < 2000 && !onset; ++i) {
       const Vec6 s = step_strain(ms, mp, deps, 1e-8);
       const double tau = std::abs(s(3)) / (1.0 - mp.damage_xy);
-      if (tau <= 79e6) REQUIRE(mp.damage_xy == 0.0);
-      else onset = true;
+      if (tau <= 79e6)
+        REQUIRE(mp.damage_xy == 0.0);
+      else
+        onset = true;
     }
     CHECK(onset);
     CHECK(mp.damage_xy > 0);
@@ -329,17 +340,19 @@ TEST_CASE("damage_increment integrates eq (15) exactly on linear paths", "[unit]
   k.tensile_rate = 0.5;
   k.compressive_rate = 0.25;
   CHECK(damage_increment(k, 0, 10, 1) == 0.0);
-  CHECK(damage_increment(k, 12, 14, 2) == Approx(0.5 * 2 * 3));        // both above: mean excess 3
-  CHECK(damage_increment(k, 8, 14, 1) == Approx(0.5 * 16.0 / 12.0));   // crosses: 4^2 / (2 * 6)
+  CHECK(damage_increment(k, 12, 14, 2) == Approx(0.5 * 2 * 3));       // both above: mean excess 3
+  CHECK(damage_increment(k, 8, 14, 1) == Approx(0.5 * 16.0 / 12.0));  // crosses: 4^2 / (2 * 6)
   CHECK(damage_increment(k, -10, -30, 1) == Approx(0.25 * 100.0 / 40.0));
   CHECK(damage_rate(k, 10) == 0.0);
   CHECK(damage_rate(k, 11) == Approx(0.5));
   CHECK(damage_rate(k, -21) == Approx(0.25));
   k.shear = true;
-  CHECK(damage_increment(k, -14, 14, 1) == Approx(0.5 * (16.0 / 56.0 * 2)));  // |s| > 10 at both ends
+  CHECK(damage_increment(k, -14, 14, 1) ==
+        Approx(0.5 * (16.0 / 56.0 * 2)));  // |s| > 10 at both ends
 }
 
-TEST_CASE("stiffness falls as (1 - omega) (eq 11); under compression the EOS pressure stays", "[unit]") {
+TEST_CASE("stiffness falls as (1 - omega) (eq 11); under compression the EOS pressure stays",
+          "[unit]") {
   const double eps = 1e-5;
   for (const int dim : {2, 3}) {
     const CompositeDamageModel m(ud_params(dim));
@@ -354,7 +367,8 @@ TEST_CASE("stiffness falls as (1 - omega) (eq 11); under compression the EOS pre
       const double g = m.local_stiffness()(3, 3);
       const auto rx = mixed_step(m, mp0, 0, eps, jac);
       CHECK(rx.stress(0) / eps == Approx((1 - w) / ex).epsilon(1e-6));
-      CHECK(-rx.strain(1) / eps == Approx(-m.local_stiffness().inverse()(1, 0) / ex).epsilon(1e-6));  // nu kept
+      CHECK(-rx.strain(1) / eps ==
+            Approx(-m.local_stiffness().inverse()(1, 0) / ex).epsilon(1e-6));  // nu kept
       // Compression: the row is degraded but the EOS pressure is kept, sigma = (1-w) C0:eps - w p.
       const auto rxc = mixed_step(m, mp0, 0, -eps, jac);
       const double p_eos = cfrp_eos().evaluate(rxc.state.density, 0.0).pressure;
@@ -379,7 +393,8 @@ TEST_CASE("d_F >= 0 and D^C non-decreasing on random load paths (eq 12)", "[unit
       for (int j = 0; j < 3; ++j) g(i, j) = u(rng);
     const Eigen::Matrix3d n = g * g.transpose();  // PSD normal block
     auto p = ud_params(trial % 2 ? 2 : 3, u(rng));
-    p.onsager = onsager_matrix(n(0, 0), n(1, 1), n(2, 2), n(0, 1), n(0, 2), n(1, 2), 0.5 + u(rng) * 0.4, 0.6, 0.7);
+    p.onsager = onsager_matrix(n(0, 0), n(1, 1), n(2, 2), n(0, 1), n(0, 2), n(1, 2),
+                               0.5 + u(rng) * 0.4, 0.6, 0.7);
     for (int k = 0; k < 6; ++k) {
       auto& kin = p.kinetics[static_cast<std::size_t>(k)];
       kin.tensile_threshold = 20e6;
@@ -445,7 +460,8 @@ TEST_CASE("failure at D*^C: the particle becomes debris (eq 16)", "[unit]") {
     m.update(in, mp);
     // D^C increment = A1111 omega_dot^2 dt / rho.
     const double wdot = (mp.damage_x - w0) / dt;
-    CHECK(mp.specific_dissipation - d_before == Approx(1.0 * wdot * wdot * dt / in.density).epsilon(1e-9));
+    CHECK(mp.specific_dissipation - d_before ==
+          Approx(1.0 * wdot * wdot * dt / in.density).epsilon(1e-9));
     if (mp.failed) {
       failed = true;
       CHECK(mp.specific_dissipation >= 0.01);
@@ -502,7 +518,8 @@ TEST_CASE("laminate homogenisation", "[unit]") {
   CHECK((rotate_stiffness(qi, rotation_about_z(0.37)) - qi).norm() < 1e-9 * qi.norm());
   // Membrane stiffness = ply average (classical lamination theory A/h).
   Mat6 avg = Mat6::Zero();
-  for (double a : ply_angles(Stacking::quasi_isotropic)) avg += rotate_stiffness(ply, rotation_about_z(a)) / 4.0;
+  for (double a : ply_angles(Stacking::quasi_isotropic))
+    avg += rotate_stiffness(ply, rotation_about_z(a)) / 4.0;
   const Mat6 S = qi.inverse();
   const double e_qi = 1.0 / S(0, 0);
   const double a11 = avg(0, 0) - avg(0, 2) * avg(0, 2) / avg(2, 2);  // plane stress reduction
@@ -527,7 +544,8 @@ TEST_CASE("CFL wave speed bounds the fibre-direction longitudinal speed", "[unit
 }
 
 TEST_CASE("the material file CFRP-AS4-3501-6 loads and is admissible", "[unit]") {
-  const std::filesystem::path file = std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials" / "CFRP-AS4-3501-6.toml";
+  const std::filesystem::path file =
+      std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials" / "CFRP-AS4-3501-6.toml";
   const toml::table root = toml::parse_file(file.string());
   const auto p = read_composite_damage_params(root, file, cfrp_eos(), 0.0);
   CHECK(p.ply.young_1 == Approx(126e9));
@@ -554,7 +572,7 @@ TEST_CASE("the material file CFRP-AS4-3501-6 loads and is admissible", "[unit]")
   try {
     (void)read_composite_damage_params(bad, file, cfrp_eos(), 0.0);
     FAIL("expected an InputError");
-  } catch (const sphield::geometry::InputError& e) {
+  } catch (const sphield::core::InputError& e) {
     const std::string what = e.what();
     CHECK(what.find("onsager_1122") != std::string::npos);
     CHECK(what.find("positive semi-definite") != std::string::npos);
@@ -565,18 +583,21 @@ TEST_CASE("the calibrated material file reproduces the strengths at 400 /s", "[u
   // Regression on tools/calibrate-composite (materials/README.md): peak nominal stress of a
   // uniaxial-stress test at the reference rate = the laminate strength. Tolerance 0.5 %: the
   // tool's steps and energy integration differ slightly from this driver's.
-  const std::filesystem::path file = std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials" / "CFRP-AS4-3501-6.toml";
+  const std::filesystem::path file =
+      std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials" / "CFRP-AS4-3501-6.toml";
   const toml::table root = toml::parse_file(file.string());
-  const CompositeDamageModel m(read_composite_damage_params(root, file, cfrp_eos(), 0.0));  // 2-D axes
+  const CompositeDamageModel m(
+      read_composite_damage_params(root, file, cfrp_eos(), 0.0));  // 2-D axes
   struct Case {
-    int local;       // particle component (2-D: x = laminate 1, y = laminate 3, xy = laminate 13)
+    int local;  // particle component (2-D: x = laminate 1, y = laminate 3, xy = laminate 13)
     double sign;
-    double strength; // Pa
+    double strength;  // Pa
   };
   const double e_l = 1.0 / m.params().stiffness.inverse()(0, 0);
   const Case cases[] = {{0, 1, 1950e6 * e_l / 126e9}, {1, -1, 200e6}, {1, 1, 48e6}, {3, 1, 79e6}};
   for (const auto& c : cases) {
-    const double modulus = c.local < 3 ? 1.0 / m.local_stiffness().inverse()(c.local, c.local) : m.local_stiffness()(3, 3);
+    const double modulus = c.local < 3 ? 1.0 / m.local_stiffness().inverse()(c.local, c.local)
+                                       : m.local_stiffness()(3, 3);
     const double step = c.strength / modulus / 500;
     const double dt = step / 400.0;
     auto mp = fresh_point(1550);
@@ -604,21 +625,22 @@ TEST_CASE("the calibrated material file reproduces the strengths at 400 /s", "[u
 namespace {
 
 struct LaminateImpact {
-  double pressure;        // mean pressure behind the shock, central column (Pa)
-  double failed_fraction; // of the shocked target particles
-  double max_damage_y;    // through-thickness damage, shocked region
+  double pressure;         // mean pressure behind the shock, central column (Pa)
+  double failed_fraction;  // of the shocked target particles
+  double max_damage_y;     // through-thickness damage, shocked region
   double energy_error;
 };
 
 // A 4 mm CFRP-AS4-3501-6 flyer at v onto an 8 mm target of the same laminate, through the
 // thickness (y = laminate axis 3), 20 mm wide, dx = 0.1 mm, planar (plane strain).
 LaminateImpact run_laminate_impact(double v, double t_end) {
-  namespace geo = sphield::geometry;
+  namespace core = sphield::core;
   const double dx = 1e-4;
   const double rho0 = 1550;
-  auto c = sphield::test::make_case(geo::Dimension::planar, dx, t_end, {{"flyer", "CFRP-AS4-3501-6"}, {"target", "CFRP-AS4-3501-6"}},
+  auto c = sphield::test::make_case(core::Dimension::planar, dx, t_end,
+                                    {{"flyer", "CFRP-AS4-3501-6"}, {"target", "CFRP-AS4-3501-6"}},
                                     std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials");
-  auto ps = sphield::test::empty_set(geo::Dimension::planar, {"flyer", "target"}, dx);
+  auto ps = sphield::test::empty_set(core::Dimension::planar, {"flyer", "target"}, dx);
   auto all = [](double, double) { return true; };
   sphield::test::add_block(ps, -0.01, 0.01, -0.004, 0.0, dx, rho0, 0, {0, v, 0}, all);
   sphield::test::add_block(ps, -0.01, 0.01, 0.0, 0.008, dx, rho0, 1, {0, 0, 0}, all);
@@ -651,7 +673,8 @@ LaminateImpact run_laminate_impact(double v, double t_end) {
 
 }  // namespace
 
-TEST_CASE("symmetric plate impact on the CFRP laminate reproduces the Hugoniot pressure", "[verification][composite]") {
+TEST_CASE("symmetric plate impact on the CFRP laminate reproduces the Hugoniot pressure",
+          "[verification][composite]") {
   // REFERENCE.md section 3 with the CFRP Hugoniot of section 2 (Ryan et al. 2007):
   // p = rho0 (c0 + s up) up, up = v/2. Tolerance 5 % (issue 5): the shocked laminate fails at
   // once (its through-thickness strength is 0.2 GPa) and carries the EOS pressure alone; the
@@ -660,9 +683,10 @@ TEST_CASE("symmetric plate impact on the CFRP laminate reproduces the Hugoniot p
     const double up = 0.5 * v;
     const double expected = 1550 * (1763 + 1.93 * up) * up;
     const auto r = run_laminate_impact(v, 1.2e-6);
-    WARN("CFRP plate impact " << v << " m/s: p = " << r.pressure / 1e9 << " GPa (Hugoniot " << expected / 1e9
-                              << "), failed fraction " << r.failed_fraction << ", max damage_y " << r.max_damage_y
-                              << ", energy error " << r.energy_error);
+    WARN("CFRP plate impact " << v << " m/s: p = " << r.pressure / 1e9 << " GPa (Hugoniot "
+                              << expected / 1e9 << "), failed fraction " << r.failed_fraction
+                              << ", max damage_y " << r.max_damage_y << ", energy error "
+                              << r.energy_error);
     CHECK(r.pressure == Approx(expected).epsilon(0.05));
     CHECK(r.failed_fraction > 0.9);
     CHECK(r.max_damage_y > 0);

@@ -1,10 +1,8 @@
 // The elastic-perfectly-plastic model: Jaumann rate, radial return, tension cutoff.
+#include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdint>
-
-#include <Eigen/Eigenvalues>
 
 #include "solver/detail/positive_part.hpp"
 #include "solver/materials/elastic_plastic.hpp"
@@ -33,7 +31,8 @@ TEST_CASE("pure shear stays elastic below yield with S = 2 G eps", "[unit][stren
   in.dt = 1e-9;
   in.density = 2703;
   for (int k = 0; k < 1000; ++k) model.update(in, mp);
-  // Total shear strain eps_xy = D_xy t = 1e3 * 1e-6 = 1e-3 -> S_xy = 2 G eps = 55.2 MPa < Y/sqrt(3).
+  // Total shear strain eps_xy = D_xy t = 1e3 * 1e-6 = 1e-3 -> S_xy = 2 G eps = 55.2 MPa <
+  // Y/sqrt(3).
   CHECK(mp.deviatoric_stress(0, 1) == Approx(2 * 27.6e9 * 1e-3).epsilon(1e-9));
   CHECK(mp.plastic_strain == 0.0);
 }
@@ -72,7 +71,8 @@ TEST_CASE("Jaumann rate rotates stress without changing its invariants", "[unit]
   CHECK(S(0, 1) == Approx(-1e8 * std::sin(0.2)).epsilon(1e-3));
 }
 
-TEST_CASE("tension beyond the cutoff fails the particle: no tension, no shear afterwards", "[unit][strength]") {
+TEST_CASE("tension beyond the cutoff fails the particle: no tension, no shear afterwards",
+          "[unit][strength]") {
   const ElasticPlasticModel model(params());
   MaterialPoint mp;
   StepInput in;
@@ -91,7 +91,8 @@ TEST_CASE("tension beyond the cutoff fails the particle: no tension, no shear af
   CHECK(mp.deviatoric_stress.norm() == 0.0);
 }
 
-TEST_CASE("the component-wise Jaumann update equals the matrix form for a general L", "[unit][strength]") {
+TEST_CASE("the component-wise Jaumann update equals the matrix form for a general L",
+          "[unit][strength]") {
   // jaumann_elastic_trial works on the six components of S; the reference here is the textbook
   // matrix form S + dt (2 G D' + W S - S W), made deviatoric. Tolerance 1e-14 of |S|: round-off
   // of a few operations on numbers of the size of |S| and G |L| dt.
@@ -126,12 +127,15 @@ TEST_CASE("positive part of a symmetric tensor equals its spectral reference", "
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(s.topLeftCorner<2, 2>());
       for (int k = 0; k < 2; ++k)
         if (es.eigenvalues()(k) > 0)
-          out.topLeftCorner<2, 2>() += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+          out.topLeftCorner<2, 2>() +=
+              es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
       return out;
     }
     const Eigen::SelfAdjointEigenSolver<Mat3> es(s);
     for (int k = 0; k < 3; ++k)
-      if (es.eigenvalues()(k) > 0) out += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+      if (es.eigenvalues()(k) > 0)
+        out +=
+            es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
     return out;
   };
   std::uint64_t state = 12345;
@@ -151,9 +155,14 @@ TEST_CASE("positive part of a symmetric tensor equals its spectral reference", "
       const Mat3 want = reference(s, dim);
       REQUIRE((got - want).cwiseAbs().maxCoeff() <= 1e-12 * s.norm());
       Mat3 whole = s;  // what an all-positive spectrum gives back
-      if (dim == 2) { whole.row(2).setZero(); whole.col(2).setZero(); }
-      if (want.isZero(0.0)) ++compressed;
-      else if ((want - whole).cwiseAbs().maxCoeff() > 1e-9 * s.norm()) ++mixed;
+      if (dim == 2) {
+        whole.row(2).setZero();
+        whole.col(2).setZero();
+      }
+      if (want.isZero(0.0))
+        ++compressed;
+      else if ((want - whole).cwiseAbs().maxCoeff() > 1e-9 * s.norm())
+        ++mixed;
     }
   }
   // Both the shortcut and the eigenvalue path were exercised.

@@ -1,7 +1,6 @@
 // Mie-Grueneisen EOS against the linear Us-up Hugoniot and thermodynamic consistency.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "solver/materials/mie_gruneisen.hpp"
@@ -49,7 +48,8 @@ TEST_CASE("Mie-Grueneisen sound speed is the isentropic derivative", "[unit][eos
   }
 }
 
-TEST_CASE("Mie-Grueneisen is continuous at the reference density and bounded in compression", "[unit][eos]") {
+TEST_CASE("Mie-Grueneisen is continuous at the reference density and bounded in compression",
+          "[unit][eos]") {
   const auto eos = al6061();
   const double pl = eos.evaluate(2703.0 * (1 - 1e-9), 1e4).pressure;
   const double pr = eos.evaluate(2703.0 * (1 + 1e-9), 1e4).pressure;
@@ -70,7 +70,8 @@ TEST_CASE("Mie-Grueneisen: re-compressing hot expanded debris stays bounded", "[
   const double drho = (2703.0 - rho_start) / n;
   for (int k = 0; k < n; ++k) {
     const double p = eos.evaluate(rho + 0.5 * drho, e).pressure;
-    e += std::max(p, 0.0) / ((rho + 0.5 * drho) * (rho + 0.5 * drho)) * drho;  // failed debris: no tension
+    e += std::max(p, 0.0) / ((rho + 0.5 * drho) * (rho + 0.5 * drho)) *
+         drho;  // failed debris: no tension
     rho += drho;
   }
   const double ideal_gas_bound = e_start * std::pow(2703.0 / rho_start, 1.97);

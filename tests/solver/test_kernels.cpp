@@ -1,12 +1,11 @@
 // Kernel normalisation (eq 18) and gradient consistency of the particle approximation (eq 20-21).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 
 #include "solver/kernels.hpp"
 
-using sphield::geometry::KernelKind;
+using sphield::core::KernelKind;
 using sphield::solver::Kernel;
 
 namespace {
@@ -18,7 +17,9 @@ double radial_integral(const Kernel& k, double h) {
   double sum = 0;
   for (int i = 0; i < n; ++i) {
     const double r = (i + 0.5) * dr;
-    const double shell = k.dimension() == 1 ? 2.0 : k.dimension() == 2 ? 2 * std::numbers::pi * r : 4 * std::numbers::pi * r * r;
+    const double shell = k.dimension() == 1   ? 2.0
+                         : k.dimension() == 2 ? 2 * std::numbers::pi * r
+                                              : 4 * std::numbers::pi * r * r;
     sum += k.value(r, h) * shell * dr;
   }
   return sum;
@@ -69,7 +70,8 @@ TEST_CASE("particle sums reproduce constants and linear gradients on lattices", 
             const double r = std::sqrt(x * x + y * y + z * z);
             sum += vol * k.value(r, h);
             if (r > 0) {
-              const double f = k.derivative(r, h) / r;  // grad_i W with x_i = 0: -x_j f... sign below
+              const double f =
+                  k.derivative(r, h) / r;  // grad_i W with x_i = 0: -x_j f... sign below
               grad_xx += vol * x * (-x * f);
               grad_xy += vol * x * (-y * f);
             }

@@ -1,6 +1,5 @@
 // Tests for solver/materials/metal_damage (issue 4): the seed's eqs (1)-(8).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +8,7 @@
 #include <string>
 #include <variant>
 
-#include "geometry/input_error.hpp"
+#include "core/input_error.hpp"
 #include "solver/materials/elastic_plastic.hpp"
 #include "solver/materials/material_library.hpp"
 #include "solver/materials/metal_damage.hpp"
@@ -64,13 +63,16 @@ double norm(const Mat3& S) { return std::sqrt(S.cwiseProduct(S).sum()); }
 TEST_CASE("nucleation alone grows omega linearly under constant effective stress", "[unit]") {
   const auto p = aluminium();
   const double effective = 0.8e9;  // sigma/((1-omega)(1-alpha)) held constant
-  const auto rate = [&](double w) { return volume_damage_nucleation(w, 0.0, effective * (1.0 - w), p); };
+  const auto rate = [&](double w) {
+    return volume_damage_nucleation(w, 0.0, effective * (1.0 - w), p);
+  };
   double w = 0, t = 0;
   for (int i = 0; i < 500; ++i) {
     w = integrate_stiff(w, 1e-8, rate, 0.0, kMetalMaxDamage, kMetalDamageIncrement);
     t += 1e-8;
     // Backward Euler is exact for a constant rate: tolerance is round-off.
-    REQUIRE(w == Approx(p.nucleation_rate * (effective - p.nucleation_threshold) * t).epsilon(1e-10));
+    REQUIRE(w ==
+            Approx(p.nucleation_rate * (effective - p.nucleation_threshold) * t).epsilon(1e-10));
   }
   REQUIRE(w > 0.1);
   // Below the threshold nothing nucleates, and compression never does.
@@ -109,8 +111,10 @@ TEST_CASE("viscous growth alone grows ln(omega) exponentially in tension", "[uni
   double w = w0, t = 0;
   const double h = 2e-10;
   while (w < 0.3) {
-    const double x = -sigma / a + (std::log(w0) + sigma / a) * std::exp(a * t / (4.0 * p.viscosity));
-    // BE error grows with the log-slope; 2 % on omega over a 300-fold growth (ln omega error < 0.02).
+    const double x =
+        -sigma / a + (std::log(w0) + sigma / a) * std::exp(a * t / (4.0 * p.viscosity));
+    // BE error grows with the log-slope; 2 % on omega over a 300-fold growth (ln omega error <
+    // 0.02).
     REQUIRE(std::log(w) == Approx(x).margin(0.02));
     w = integrate_stiff(w, h, rate, 0.0, kMetalMaxDamage, 1e-4);
     t += h;
@@ -138,7 +142,8 @@ TEST_CASE("pore collapse alone decays omega under compression to the sigma- surf
   double w = w0, t = 0;
   const double h = 5e-9;  // 3000 steps: 15 time constants 4 eta0 / a
   for (int i = 0; i < 3000; ++i) {
-    const double x = sigma / a + (std::log(w0) - sigma / a) * std::exp(-a * t / (4.0 * p.viscosity));
+    const double x =
+        sigma / a + (std::log(w0) - sigma / a) * std::exp(-a * t / (4.0 * p.viscosity));
     REQUIRE(std::log(w) == Approx(x).margin(5e-3));
     w = integrate_stiff(w, h, rate, 0.0, kMetalMaxDamage, 1e-4);
     t += h;
@@ -150,7 +155,8 @@ TEST_CASE("pore collapse alone decays omega under compression to the sigma- surf
 
 // ---- eq (1): porous EOS -------------------------------------------------------------------------
 
-TEST_CASE("porous EOS: tension carried by the undamaged fraction, matrix at rho/(1-omega)", "[unit]") {
+TEST_CASE("porous EOS: tension carried by the undamaged fraction, matrix at rho/(1-omega)",
+          "[unit]") {
   const auto p = aluminium();
   const double rho = 0.99 * p.eos.reference_density;
   const double solid = p.eos.evaluate(rho, 0.0).pressure;
@@ -160,7 +166,8 @@ TEST_CASE("porous EOS: tension carried by the undamaged fraction, matrix at rho/
   REQUIRE(porous_pressure(p.eos, rho, 0.0, w).pressure ==
           Approx((1 - w) * p.eos.evaluate(rho / (1 - w), 0.0).pressure));
   // Porous material at the bulk density (1-omega) rho0 is stress-free.
-  REQUIRE(porous_pressure(p.eos, (1 - w) * p.eos.reference_density, 0.0, w).pressure == Approx(0.0).margin(1e-3));
+  REQUIRE(porous_pressure(p.eos, (1 - w) * p.eos.reference_density, 0.0, w).pressure ==
+          Approx(0.0).margin(1e-3));
 }
 
 // ---- eq (3): viscoplastic flow ------------------------------------------------------------------
@@ -171,7 +178,8 @@ TEST_CASE("steady viscoplastic overstress at constant strain rate is 2 eta |D'|"
   p.shear_rate = 0;
   p.viscosity = 1e4;  // relaxation time eta/mu = 0.36 us
   const double rate = 1e4;
-  const double expected = std::sqrt(2.0 / 3.0) * p.yield_stress + 2.0 * p.viscosity * rate / std::sqrt(2.0);
+  const double expected =
+      std::sqrt(2.0 / 3.0) * p.yield_stress + 2.0 * p.viscosity * rate / std::sqrt(2.0);
   for (const double dt : {1e-9, 1e-8, 1e-6}) {  // mu dt / eta from 0.003 to 2.8: stable for any dt
     const MetalDamageModel model(p);
     auto mp = fresh(p);
@@ -338,7 +346,8 @@ TEST_CASE("temperature: thermoelastic coupling and conduction heating", "[unit]"
   REQUIRE(dp > 0.5e9);
   // -alpha_v T dsigma/dt with sigma = -p: T1 = T0 exp(alpha_v dp / (rho c)).
   REQUIRE(mp.temperature ==
-          Approx(293.0 * std::exp(p.volume_expansion * dp / (in.density * p.specific_heat))).epsilon(1e-12));
+          Approx(293.0 * std::exp(p.volume_expansion * dp / (in.density * p.specific_heat)))
+              .epsilon(1e-12));
   // Conduction heating -div(q)/rho in W/kg raises T by q dt / c.
   const double t0 = mp.temperature;
   in.conduction_heating = 1e9;
@@ -385,19 +394,23 @@ TEST_CASE("adiabatic heating of a sheared block equals plastic work / (rho c)", 
   const double su = std::sqrt(2.0 / 3.0) * p.yield_stress + 2.0 * p.viscosity * d;
   REQUIRE(work == Approx(su * (d * t - su / (2.0 * p.shear_modulus))).epsilon(0.01));
   // The equivalent plastic strain matches |eps_p| sqrt(2/3).
-  REQUIRE(mp.plastic_strain == Approx(std::sqrt(2.0 / 3.0) * (d * t - su / (2.0 * p.shear_modulus))).epsilon(0.01));
+  REQUIRE(mp.plastic_strain ==
+          Approx(std::sqrt(2.0 / 3.0) * (d * t - su / (2.0 * p.shear_modulus))).epsilon(0.01));
 }
 
 // ---- the material library ----------------------------------------------------------------------
 
 namespace {
-const char* const kMetals[] = {"Al7075-T6", "Al1100-O",   "Al6061-T6", "Al6061-spall-tests",
+const char* const kMetals[] = {"Al7075-T6", "Al1100-O",  "Al6061-T6",  "Al6061-spall-tests",
                                "Al2024-T3", "Al2017-T4", "Al2219-T87", "Cu-OFHC"};
 
-std::filesystem::path materials_dir() { return std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials"; }
+std::filesystem::path materials_dir() {
+  return std::filesystem::path(SPHIELD_SOURCE_DIR) / "materials";
+}
 
 // Writes materials/<name>.toml with one text replacement into a scratch directory.
-std::filesystem::path patched_copy(const std::string& name, const std::string& from, const std::string& to) {
+std::filesystem::path patched_copy(const std::string& name, const std::string& from,
+                                   const std::string& to) {
   std::ifstream in(materials_dir() / (name + ".toml"));
   std::stringstream text;
   text << in.rdbuf();
@@ -441,7 +454,8 @@ TEST_CASE("every metal in materials/ loads as metal_damage and as elastic_plasti
     REQUIRE(mp.pressure == Approx(0.0).margin(1.0));
     REQUIRE(c > p.eos.sound_speed);
 
-    const auto dir = patched_copy(name, "\nmodel = \"metal_damage\"", "\nmodel = \"elastic_plastic\"");
+    const auto dir =
+        patched_copy(name, "\nmodel = \"metal_damage\"", "\nmodel = \"elastic_plastic\"");
     const Material ep = load_material(dir, name);
     const auto* epm = std::get_if<ElasticPlasticModel>(&ep.model);
     REQUIRE(epm != nullptr);
@@ -451,21 +465,24 @@ TEST_CASE("every metal in materials/ loads as metal_damage and as elastic_plasti
 }
 
 TEST_CASE("the metal_damage reader rejects unknown keys and bad values, naming them", "[unit]") {
-  using sphield::geometry::InputError;
+  using sphield::core::InputError;
   const auto typo = patched_copy("Al6061-T6", "nucleation_rate", "nucleation_rat");
   REQUIRE_THROWS_WITH(load_material(typo, "Al6061-T6"), Catch::Contains("nucleation_rat"));
   const auto negative = patched_copy("Al6061-T6", "viscosity = \"", "viscosity = \"-");
   REQUIRE_THROWS_AS(load_material(negative, "Al6061-T6"), InputError);
-  const auto unit = patched_copy("Al6061-T6", "critical_dissipation = \"", "critical_dissipation = \"1 GPa #");
+  const auto unit =
+      patched_copy("Al6061-T6", "critical_dissipation = \"", "critical_dissipation = \"1 GPa #");
   REQUIRE_THROWS_AS(load_material(unit, "Al6061-T6"), InputError);
   // An unknown section, and a typo in a section the elastic_plastic model reads.
   const auto section = patched_copy("Al6061-T6", "[thermal]", "[thermals]");
-  REQUIRE_THROWS_WITH(load_material(section, "Al6061-T6"), Catch::Contains("thermals") && Catch::Contains("unknown section"));
+  REQUIRE_THROWS_WITH(load_material(section, "Al6061-T6"),
+                      Catch::Contains("thermals") && Catch::Contains("unknown section"));
   const auto ep_typo = patched_copy("Al6061-T6", "yield_stress", "yield_stres");
   MaterialOptions as_ep;
   as_ep.metal_model_override = "elastic_plastic";
   REQUIRE_THROWS_WITH(load_material(ep_typo, "Al6061-T6", as_ep), Catch::Contains("yield_stres"));
-  const auto ep_file = patched_copy("Al6061-T6", "\nmodel = \"metal_damage\"", "\nmodel = \"elastic_plastic\"");
+  const auto ep_file =
+      patched_copy("Al6061-T6", "\nmodel = \"metal_damage\"", "\nmodel = \"elastic_plastic\"");
   std::ofstream(ep_file / "Al6061-T6.toml", std::ios::app) << "\n[plastic_extra]\nfoo = 1\n";
   REQUIRE_THROWS_WITH(load_material(ep_file, "Al6061-T6"), Catch::Contains("plastic_extra"));
 }
@@ -484,8 +501,8 @@ void advance_to(Simulation& sim, double t_end) {
 }  // namespace
 
 TEST_CASE("1-D heat conduction between two blocks matches the erf solution", "[verification]") {
-  // Two half-spaces at T1 and T2 in contact at y = 0: T = (T1 + T2)/2 + (T2 - T1)/2 erf(y / (2 sqrt(a t))),
-  // a = kappa / (rho c). A synthetic metal_damage conductor (rho 1000, c 1000 J/kg/K,
+  // Two half-spaces at T1 and T2 in contact at y = 0: T = (T1 + T2)/2 + (T2 - T1)/2 erf(y / (2
+  // sqrt(a t))), a = kappa / (rho c). A synthetic metal_damage conductor (rho 1000, c 1000 J/kg/K,
   // kappa 2100 W/m/K: a = 2.1e-3 m^2/s; c0 50 m/s; Gamma0 = alpha_v = 0, no damage) keeps the
   // run to ~1500 steps and the explicit conduction number a dt/dx^2 ~ 0.02. Periodic strip, 8
   // columns, dx = 1 mm, 60 mm long (the ends stay at T1, T2 to 1e-3 over the run).
@@ -501,11 +518,13 @@ TEST_CASE("1-D heat conduction between two blocks matches the erf solution", "[v
          "[thermal]\nspecific_heat = \"1000 J/kg/K\"\nthermal_conductivity = \"2100 W/m/K\"\n"
          "volume_expansion = \"0 1/K\"\n[failure]\ncritical_dissipation = \"1e30 J/kg\"\n";
   const double dx = 1e-3, t_end = 0.012, t1 = 300.0, t2 = 400.0, a = 2100.0 / (1000.0 * 1000.0);
-  auto c = sphield::test::make_case(sphield::geometry::Dimension::planar, dx, t_end, {{"bar", "conductor"}}, dir);
+  auto c = sphield::test::make_case(sphield::core::Dimension::planar, dx, t_end,
+                                    {{"bar", "conductor"}}, dir);
   c.solver.material_model = "auto";
-  auto ps = sphield::test::empty_set(sphield::geometry::Dimension::planar, {"bar"}, dx);
+  auto ps = sphield::test::empty_set(sphield::core::Dimension::planar, {"bar"}, dx);
   const double width = 8 * dx;
-  sphield::test::add_block(ps, 0, width, -0.03, 0.03, dx, 1000.0, 0, {0, 0, 0}, [](double, double) { return true; });
+  sphield::test::add_block(ps, 0, width, -0.03, 0.03, dx, 1000.0, 0, {0, 0, 0},
+                           [](double, double) { return true; });
   std::vector<double> temperature(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) temperature[i] = ps.position[i][1] < 0 ? t1 : t2;
   ps.scalars["temperature"] = temperature;
@@ -519,7 +538,8 @@ TEST_CASE("1-D heat conduction between two blocks matches the erf solution", "[v
   for (std::size_t i = 0; i < snap.size(); ++i) {
     const double y = snap.position[i][1];
     if (std::abs(y) > 0.02) continue;
-    const double exact = 0.5 * (t1 + t2) + 0.5 * (t2 - t1) * std::erf(y / (2.0 * std::sqrt(a * sim.time())));
+    const double exact =
+        0.5 * (t1 + t2) + 0.5 * (t2 - t1) * std::erf(y / (2.0 * std::sqrt(a * sim.time())));
     worst = std::max(worst, std::abs(t[i] - exact) / (t2 - t1));
     ++compared;
   }
@@ -530,17 +550,18 @@ TEST_CASE("1-D heat conduction between two blocks matches the erf solution", "[v
   REQUIRE(worst < 0.02);
 }
 
-TEST_CASE("closed plate impact with the full metal model conserves energy to 1 %", "[verification]") {
+TEST_CASE("closed plate impact with the full metal model conserves energy to 1 %",
+          "[verification]") {
   // Symmetric Al 6061-T6 impact at 500 m/s, 2 mm flyer on a 4 mm target, 12 mm wide,
   // dx = 0.2 mm, to 2 us: the release waves meet in the target, omega nucleates and grows.
   // Total energy = kinetic + internal (e holds the thermal energy too; the model's T is a
   // state variable, not a separate store). 1 %: time-integration error (issue 4).
   const double dx = 2e-4;
   const auto mats = sphield::test::write_test_materials(sphield::test::temp_dir("metal-impact"));
-  auto c = sphield::test::make_case(sphield::geometry::Dimension::planar, dx, 2e-6,
+  auto c = sphield::test::make_case(sphield::core::Dimension::planar, dx, 2e-6,
                                     {{"flyer", "Al6061-T6"}, {"target", "Al6061-T6"}}, mats);
   c.solver.material_model = "auto";
-  auto ps = sphield::test::empty_set(sphield::geometry::Dimension::planar, {"flyer", "target"}, dx);
+  auto ps = sphield::test::empty_set(sphield::core::Dimension::planar, {"flyer", "target"}, dx);
   auto all = [](double, double) { return true; };
   sphield::test::add_block(ps, -0.006, 0.006, -0.002, 0.0, dx, 2703, 0, {0, 500.0, 0}, all);
   sphield::test::add_block(ps, -0.006, 0.006, 0.0, 0.004, dx, 2703, 1, {0, 0, 0}, all);
@@ -553,7 +574,8 @@ TEST_CASE("closed plate impact with the full metal model conserves energy to 1 %
     omega_max = std::max(omega_max, mp.volume_damage);
     t_max = std::max(t_max, mp.temperature);
   }
-  WARN("closed impact: energy error " << (e1 - e0) / e0 << ", omega max " << omega_max << ", T max " << t_max);
+  WARN("closed impact: energy error " << (e1 - e0) / e0 << ", omega max " << omega_max << ", T max "
+                                      << t_max);
   REQUIRE(omega_max > 0.01);  // the damage model took part
   REQUIRE(std::abs(e1 - e0) / e0 < 0.01);
 }

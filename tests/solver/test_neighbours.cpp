@@ -1,7 +1,6 @@
 // The cell-list neighbour search equals brute force on random and lattice point sets.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <random>
 #include <vector>
 
@@ -11,8 +10,8 @@ using namespace sphield::solver;
 
 namespace {
 
-void compare(int dim, const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-             std::size_t nq, double radius) {
+void compare(int dim, const std::vector<double>& x, const std::vector<double>& y,
+             const std::vector<double>& z, std::size_t nq, double radius) {
   PointsView p{dim, x.data(), y.data(), dim == 3 ? z.data() : nullptr, x.size()};
   NeighbourList fast, slow;
   build_neighbour_list(p, nq, radius, fast);
@@ -39,18 +38,27 @@ TEST_CASE("neighbour search equals brute force on random sets", "[unit][neighbou
   for (int dim : {2, 3}) {
     for (std::size_t n : {1u, 10u, 500u, 3000u}) {
       std::vector<double> x(n), y(n), z(n);
-      for (std::size_t i = 0; i < n; ++i) { x[i] = u(rng); y[i] = 3 * u(rng); z[i] = u(rng); }
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] = u(rng);
+        y[i] = 3 * u(rng);
+        z[i] = u(rng);
+      }
       compare(dim, x, y, z, n, 0.15);
       compare(dim, x, y, z, n / 2, 0.4);  // query subset (ghosts are candidates only)
     }
   }
 }
 
-TEST_CASE("neighbour search equals brute force on lattices (points on cell edges)", "[unit][neighbours]") {
+TEST_CASE("neighbour search equals brute force on lattices (points on cell edges)",
+          "[unit][neighbours]") {
   std::vector<double> x, y, z;
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 20; ++j)
-      for (int k = 0; k < 5; ++k) { x.push_back(0.1 * i); y.push_back(0.1 * j); z.push_back(0.1 * k); }
+      for (int k = 0; k < 5; ++k) {
+        x.push_back(0.1 * i);
+        y.push_back(0.1 * j);
+        z.push_back(0.1 * k);
+      }
   compare(3, x, y, z, x.size(), 0.2000001);
   compare(2, x, y, z, x.size(), 0.26);
 }
@@ -65,7 +73,10 @@ TEST_CASE("Morton order is a permutation and deterministic", "[unit][neighbours]
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<double> x(1000), y(1000);
-  for (std::size_t i = 0; i < x.size(); ++i) { x[i] = u(rng); y[i] = u(rng); }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    x[i] = u(rng);
+    y[i] = u(rng);
+  }
   PointsView p{2, x.data(), y.data(), nullptr, x.size()};
   const auto a = morton_order(p, 0.05), b = morton_order(p, 0.05);
   CHECK(a == b);

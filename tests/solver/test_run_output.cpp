@@ -2,19 +2,17 @@
 // build's provenance (sphield_version, git_revision); checkpoints are validated on reading; a
 // run directory holds one run.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "geometry/build_info.hpp"
-#include "geometry/input_error.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
 #include "geometry/layout.hpp"
 #include "solver/detail/checkpoint_io.hpp"
 #include "solver/run_output.hpp"
@@ -25,19 +23,19 @@ using namespace sphield;
 
 namespace {
 
-geometry::Case small_case(const std::filesystem::path& dir) {
-  geometry::Case c;
+core::Case small_case(const std::filesystem::path& dir) {
+  core::Case c;
   c.name = "summary-keys";
-  c.dimension = geometry::Dimension::axisymmetric;
+  c.dimension = core::Dimension::axisymmetric;
   c.spacing_m = 0.5e-3;
   c.end_time_s = 1e-6;
   c.materials_dir = test::write_test_materials(dir / "materials");
   c.projectile.material = "Al6061-T6";
-  c.projectile.shape = geometry::ProjectileShape::sphere;
+  c.projectile.shape = core::ProjectileShape::sphere;
   c.projectile.diameter_m = 3e-3;
   c.projectile.velocity_m_s = 2000.0;
   c.projectile.standoff_m = 0.25e-3;
-  geometry::Layer plate;
+  core::Layer plate;
   plate.name = "rear_wall";
   plate.material = "Al6061-T6";
   plate.thickness_m = 1.5e-3;
@@ -50,7 +48,8 @@ geometry::Case small_case(const std::filesystem::path& dir) {
 
 }  // namespace
 
-TEST_CASE("summary.json carries DESIGN.md's keys and the build's version and git revision", "[unit][run_output]") {
+TEST_CASE("summary.json carries DESIGN.md's keys and the build's version and git revision",
+          "[unit][run_output]") {
   const auto dir = test::temp_dir("run-output");
   const auto c = small_case(dir);
   const auto layout = geometry::generate_layout(c);
@@ -73,9 +72,9 @@ TEST_CASE("summary.json carries DESIGN.md's keys and the build's version and git
   }
   REQUIRE(j.contains("sphield_version"));
   CHECK(j.at("sphield_version") == SPHIELD_VERSION);  // CMake project(VERSION ...)
-  CHECK(j.at("sphield_version") == geometry::sphield_version());
+  CHECK(j.at("sphield_version") == core::sphield_version());
   REQUIRE(j.contains("git_revision"));
-  CHECK(j.at("git_revision") == geometry::git_revision());
+  CHECK(j.at("git_revision") == core::git_revision());
   CHECK_FALSE(j.at("git_revision").get<std::string>().empty());  // "unknown" without git
 }
 
@@ -94,7 +93,8 @@ TEST_CASE("output.checkpoint_every spaces the checkpoints", "[unit][run_output]"
     const auto result = solver::run_case(c, &layout, options);
     REQUIRE(result.status == "stopped");
     REQUIRE(result.simulated_time_s > 2 * c.output.snapshot_every_s);
-    const auto restarted = solver::Simulation::from_checkpoint(c, options.output_dir / "checkpoint.h5");
+    const auto restarted =
+        solver::Simulation::from_checkpoint(c, options.output_dir / "checkpoint.h5");
     if (every > 0) {
       CHECK(restarted.time() == 0.0);
     } else {
@@ -116,15 +116,17 @@ TEST_CASE("a damaged checkpoint is one InputError naming the dataset and index, 
   (void)solver::run_case(c, &layout, options);
   const auto good = solver::detail::read_checkpoint_file(options.output_dir / "checkpoint.h5");
   const auto file = dir / "damaged.h5";
-  const std::vector<std::pair<std::function<void(solver::detail::CheckpointData&)>, std::string>> damages = {
-      {[](auto& d) { d.doubles.at("p_x0")[3] = std::nan(""); }, "d_p_x0[3]"},
-      {[](auto& d) { d.doubles.at("p_m").pop_back(); }, "d_p_m has"},
-      {[](auto& d) { d.doubles.at("material_state").resize(5); }, "d_material_state has 5 values"},
-      {[](auto& d) { d.ints.at("id")[0] = static_cast<std::int32_t>(d.n + 5); }, "i_id[0]"},
-      {[](auto& d) { d.ints.at("id")[1] = d.ints.at("id")[0]; }, "repeats"},
-      {[](auto& d) { d.ints.at("body")[2] = 99; }, "i_body[2] = 99"},
-      {[](auto& d) { d.ints.erase("material"); }, "missing dataset i_material"},
-  };
+  const std::vector<std::pair<std::function<void(solver::detail::CheckpointData&)>, std::string>>
+      damages = {
+          {[](auto& d) { d.doubles.at("p_x0")[3] = std::nan(""); }, "d_p_x0[3]"},
+          {[](auto& d) { d.doubles.at("p_m").pop_back(); }, "d_p_m has"},
+          {[](auto& d) { d.doubles.at("material_state").resize(5); },
+           "d_material_state has 5 values"},
+          {[](auto& d) { d.ints.at("id")[0] = static_cast<std::int32_t>(d.n + 5); }, "i_id[0]"},
+          {[](auto& d) { d.ints.at("id")[1] = d.ints.at("id")[0]; }, "repeats"},
+          {[](auto& d) { d.ints.at("body")[2] = 99; }, "i_body[2] = 99"},
+          {[](auto& d) { d.ints.erase("material"); }, "missing dataset i_material"},
+      };
   for (const auto& [damage, expected] : damages) {
     INFO(expected);
     auto d = good;
@@ -133,7 +135,7 @@ TEST_CASE("a damaged checkpoint is one InputError naming the dataset and index, 
     try {
       (void)solver::Simulation::from_checkpoint(c, file);
       FAIL("no exception");
-    } catch (const geometry::InputError& e) {
+    } catch (const core::InputError& e) {
       const std::string what = e.what();
       CHECK_THAT(what, Catch::Contains("damaged.h5") && Catch::Contains(expected));
     }
@@ -160,10 +162,10 @@ TEST_CASE("run_case: one run per directory, counts in range", "[unit][run_output
   options.output_dir = dir / "other";
   for (int threads : {-1, solver::max_threads + 1}) {
     options.threads = threads;
-    CHECK_THROWS_AS(solver::run_case(c, &layout, options), geometry::InputError);
+    CHECK_THROWS_AS(solver::run_case(c, &layout, options), core::InputError);
   }
   options.threads = 0;
   options.max_steps = 0;
-  CHECK_THROWS_AS(solver::run_case(c, &layout, options), geometry::InputError);
+  CHECK_THROWS_AS(solver::run_case(c, &layout, options), core::InputError);
   CHECK_FALSE(std::filesystem::exists(options.output_dir));
 }

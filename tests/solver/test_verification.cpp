@@ -1,13 +1,12 @@
 // Verification of the SPH core against analytic answers (REFERENCE.md section 3) and
 // conservation laws. Each problem is sized to run in seconds on 2 cores; tolerances say why.
-#include <catch2/catch.hpp>
-
 #include <omp.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <cmath>
 #include <numbers>
 #include <vector>
 
@@ -17,7 +16,7 @@
 #include "support.hpp"
 
 using namespace sphield;
-using geometry::Dimension;
+using core::Dimension;
 using solver::Simulation;
 
 namespace {
@@ -38,7 +37,7 @@ SodResult run_sod(double dx) {
   const auto mats = test::write_test_materials(test::temp_dir("sod"));
   auto c = test::make_case(Dimension::planar, dx, 0.2, {{"gas", "gas"}}, mats);
   c.solver.artificial_stress = false;
-  c.solver.kernel = geometry::KernelKind::cubic_spline;
+  c.solver.kernel = core::KernelKind::cubic_spline;
   // The flow is 1-D in a 2-D lattice, so the lattice turns anisotropic: behind the shock rows
   // close to 0.47 dx while the columns stay dx apart, in the rarefaction they open to 2.3 dx.
   // There the plain kernel estimate of div v (hence drho/dt and de/dt) is biased: measured with
@@ -49,10 +48,13 @@ SodResult run_sod(double dx) {
   if (std::getenv("SOD_FIXH")) c.solver.variable_smoothing_length = false;
   auto ps = test::empty_set(Dimension::planar, {"gas"}, dx);
   const double width = 8 * dx;
-  test::add_block(ps, 0, width, -0.5, 0.5, dx, 1.0, 0, {0, 0, 0}, [](double, double) { return true; });
-  test::add_block(ps, 0, width, 0.5, 1.5, dx, 0.125, 0, {0, 0, 0}, [](double, double) { return true; });
+  test::add_block(ps, 0, width, -0.5, 0.5, dx, 1.0, 0, {0, 0, 0},
+                  [](double, double) { return true; });
+  test::add_block(ps, 0, width, 0.5, 1.5, dx, 0.125, 0, {0, 0, 0},
+                  [](double, double) { return true; });
   std::vector<double> e(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i) e[i] = ps.position[i][1] < 0.5 ? 1.0 / (0.4 * 1.0) : 0.1 / (0.4 * 0.125);
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    e[i] = ps.position[i][1] < 0.5 ? 1.0 / (0.4 * 1.0) : 0.1 / (0.4 * 0.125);
   ps.scalars["specific_internal_energy"] = e;
   Simulation sim(c, ps);
   sim.set_periodic_x(0, width);
@@ -63,26 +65,38 @@ SodResult run_sod(double dx) {
   if (const char* dump = std::getenv("SPHIELD_SOD_DUMP")) {
     std::ofstream out(dump);
     for (std::size_t i = 0; i < snap.size(); ++i)
-      if (snap.position[i][0] < dx) out << snap.position[i][1] << ' ' << snap.density[i] << ' ' << snap.pressure[i] << ' ' << snap.velocity[i][1] << ' ' << snap.velocity[i][0] << ' ' << snap.smoothing_length[i] / dx << '\n';
+      if (snap.position[i][0] < dx)
+        out << snap.position[i][1] << ' ' << snap.density[i] << ' ' << snap.pressure[i] << ' '
+            << snap.velocity[i][1] << ' ' << snap.velocity[i][0] << ' '
+            << snap.smoothing_length[i] / dx << '\n';
   }
   double psum = 0, usum = 0, l1 = 0;
   int np = 0, nl1 = 0;
   double shock = -1;
   // Density profile by rows: average per row of particles.
   const int rows = static_cast<int>(std::lround(2.0 / dx));
-  std::vector<double> row_rho(static_cast<std::size_t>(rows), 0.0), row_y(static_cast<std::size_t>(rows), 0.0);
+  std::vector<double> row_rho(static_cast<std::size_t>(rows), 0.0),
+      row_y(static_cast<std::size_t>(rows), 0.0);
   std::vector<int> row_n(static_cast<std::size_t>(rows), 0);
   for (std::size_t i = 0; i < snap.size(); ++i) {
     const double y = snap.position[i][1];
     const double p = snap.pressure[i], u = snap.velocity[i][1];
     const bool plateau = (y > 0.52 && y < 0.65) || (y > 0.72 && y < 0.82);
-    if (plateau) { psum += p; usum += u; ++np; }
+    if (plateau) {
+      psum += p;
+      usum += u;
+      ++np;
+    }
     if (y > 0.1 && y < 1.0) {
       l1 += std::abs(snap.density[i] - exact.sample((y - 0.5) / 0.2).density);
       ++nl1;
     }
     const int r = static_cast<int>((y + 0.5) / dx);
-    if (r >= 0 && r < rows) { row_rho[static_cast<std::size_t>(r)] += snap.density[i]; row_y[static_cast<std::size_t>(r)] += y; ++row_n[static_cast<std::size_t>(r)]; }
+    if (r >= 0 && r < rows) {
+      row_rho[static_cast<std::size_t>(r)] += snap.density[i];
+      row_y[static_cast<std::size_t>(r)] += y;
+      ++row_n[static_cast<std::size_t>(r)];
+    }
   }
   // Shock: from the right, the first row whose density exceeds the mid value between
   // the undisturbed 0.125 and the post-shock 0.26557, interpolated linearly.
@@ -124,25 +138,30 @@ TEST_CASE("Sod shock tube: plateau, shock position and convergence", "[verificat
   CHECK(std::abs(fine.shock_position - 0.85043) < fine.h);
   CHECK(fine.l1_density < coarse.l1_density);
   WARN("Sod dx=0.005: p* " << fine.plateau_pressure << " u* " << fine.plateau_velocity << " shock "
-       << fine.shock_position << " L1 " << fine.l1_density << " (dx=0.01: L1 " << coarse.l1_density << ")");
+                           << fine.shock_position << " L1 " << fine.l1_density << " (dx=0.01: L1 "
+                           << coarse.l1_density << ")");
 }
 
 namespace {
 
 // Half-height crossing of the pressure profile along the central column of the target.
-double front_position(const geometry::ParticleSet& snap, double plateau, double dx) {
+double front_position(const core::ParticleSet& snap, double plateau, double dx) {
   std::vector<double> sum(80, 0.0);
   std::vector<int> cnt(80, 0);
   for (std::size_t i = 0; i < snap.size(); ++i) {
     if (snap.body[i] != 1 || std::abs(snap.position[i][0]) > 0.002) continue;
     const int r = static_cast<int>(snap.position[i][1] / dx);
-    if (r >= 0 && r < 80) { sum[static_cast<std::size_t>(r)] += snap.pressure[i]; ++cnt[static_cast<std::size_t>(r)]; }
+    if (r >= 0 && r < 80) {
+      sum[static_cast<std::size_t>(r)] += snap.pressure[i];
+      ++cnt[static_cast<std::size_t>(r)];
+    }
   }
   for (int r = 79; r > 0; --r) {
     const auto k = static_cast<std::size_t>(r);
     if (!cnt[k] || !cnt[k - 1]) continue;
     const double a = sum[k - 1] / cnt[k - 1], b = sum[k] / cnt[k];
-    if (a >= 0.5 * plateau && b < 0.5 * plateau) return (r - 0.5 + (a - 0.5 * plateau) / (a - b)) * dx;
+    if (a >= 0.5 * plateau && b < 0.5 * plateau)
+      return (r - 0.5 + (a - 0.5 * plateau) / (a - b)) * dx;
   }
   return 0.0;
 }
@@ -157,7 +176,8 @@ struct PlateImpact {
 PlateImpact run_plate_impact(double v, bool force_correction = false) {
   const double dx = 1e-4;
   const auto mats = test::write_test_materials(test::temp_dir("plate"));
-  auto c = test::make_case(Dimension::planar, dx, 1e-6, {{"flyer", "Al6061-T6"}, {"target", "Al6061-T6"}}, mats);
+  auto c = test::make_case(Dimension::planar, dx, 1e-6,
+                           {{"flyer", "Al6061-T6"}, {"target", "Al6061-T6"}}, mats);
   c.solver.gradient_correction = force_correction;
   c.solver.force_correction = force_correction;
   auto ps = test::empty_set(Dimension::planar, {"flyer", "target"}, dx);
@@ -175,18 +195,27 @@ PlateImpact run_plate_impact(double v, bool force_correction = false) {
     for (std::size_t i = 0; i < snap.size(); ++i) {
       if (snap.body[i] != 1 || std::abs(snap.position[i][0]) > 0.002) continue;
       const int r = static_cast<int>(snap.position[i][1] / dx);
-      if (r >= 0 && r < 80) { sum[static_cast<std::size_t>(r)] += snap.pressure[i]; ++cnt[static_cast<std::size_t>(r)]; }
+      if (r >= 0 && r < 80) {
+        sum[static_cast<std::size_t>(r)] += snap.pressure[i];
+        ++cnt[static_cast<std::size_t>(r)];
+      }
     }
     double plateau = 0;
     int np = 0;
-    for (int r = 5; r < 20; ++r) if (cnt[static_cast<std::size_t>(r)]) { plateau += sum[static_cast<std::size_t>(r)] / cnt[static_cast<std::size_t>(r)]; ++np; }
+    for (int r = 5; r < 20; ++r)
+      if (cnt[static_cast<std::size_t>(r)]) {
+        plateau += sum[static_cast<std::size_t>(r)] / cnt[static_cast<std::size_t>(r)];
+        ++np;
+      }
     plateau /= np;
-    if (reference > 0) plateau = reference;  // the front's half-height is taken of the later plateau
+    if (reference > 0)
+      plateau = reference;  // the front's half-height is taken of the later plateau
     for (int r = 79; r > 0; --r) {
       const auto k = static_cast<std::size_t>(r);
       if (!cnt[k] || !cnt[k - 1]) continue;
       const double a = sum[k - 1] / cnt[k - 1], b = sum[k] / cnt[k];
-      if (a >= 0.5 * plateau && b < 0.5 * plateau) return std::pair{plateau, (r - 0.5 + (a - 0.5 * plateau) / (a - b)) * dx};
+      if (a >= 0.5 * plateau && b < 0.5 * plateau)
+        return std::pair{plateau, (r - 0.5 + (a - 0.5 * plateau) / (a - b)) * dx};
     }
     return std::pair{plateau, 0.0};
   };
@@ -202,10 +231,11 @@ PlateImpact run_plate_impact(double v, bool force_correction = false) {
 
 }  // namespace
 
-TEST_CASE("symmetric Al 6061-T6 plate impact at 1 km/s reproduces the Hugoniot", "[verification][plate_impact]") {
+TEST_CASE("symmetric Al 6061-T6 plate impact at 1 km/s reproduces the Hugoniot",
+          "[verification][plate_impact]") {
   const auto r = run_plate_impact(1000.0);
-  WARN("1 km/s: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed << " m/s, energy error " << r.energy_error
-                     << ", momentum error " << r.momentum_error);
+  WARN("1 km/s: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed << " m/s, energy error "
+                      << r.energy_error << ", momentum error " << r.momentum_error);
   // REFERENCE.md section 3: 8.03 GPa, Us = c0 + s up = 5940 m/s; 3 % (issue 3): the elastic
   // precursor and the shear strength (Y0 = 0.29 GPa adds 2/3 Y to the normal stress, 2.4 %)
   // sit inside it.
@@ -216,22 +246,26 @@ TEST_CASE("symmetric Al 6061-T6 plate impact at 1 km/s reproduces the Hugoniot",
   CHECK(std::abs(r.momentum_error) < 1e-10);
 }
 
-TEST_CASE("the corrected force sum conserves momentum and energy in a plate impact", "[verification][plate_impact]") {
+TEST_CASE("the corrected force sum conserves momentum and energy in a plate impact",
+          "[verification][plate_impact]") {
   // solver.force_correction: the pair gradient (C_i + C_j) grad W / 2 is antisymmetric, so the
   // momentum sum still cancels pair by pair and the energy equation stays its exact partner;
   // contact between the two bodies goes through the same corrected gradient.
   const auto r = run_plate_impact(1000.0, true);
-  WARN("1 km/s, corrected forces: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed << " m/s, energy error "
-                                        << r.energy_error << ", momentum error " << r.momentum_error);
+  WARN("1 km/s, corrected forces: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed
+                                        << " m/s, energy error " << r.energy_error
+                                        << ", momentum error " << r.momentum_error);
   CHECK(r.pressure == Approx(8.03e9).epsilon(0.03));
   CHECK(r.shock_speed == Approx(5940.0).epsilon(0.03));
   CHECK(std::abs(r.energy_error) < 0.01);
   CHECK(std::abs(r.momentum_error) < 1e-10);
 }
 
-TEST_CASE("symmetric Al 6061-T6 plate impact at 5 km/s reproduces the Hugoniot", "[verification][plate_impact]") {
+TEST_CASE("symmetric Al 6061-T6 plate impact at 5 km/s reproduces the Hugoniot",
+          "[verification][plate_impact]") {
   const auto r = run_plate_impact(5000.0);
-  WARN("5 km/s: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed << " m/s, energy error " << r.energy_error);
+  WARN("5 km/s: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed << " m/s, energy error "
+                      << r.energy_error);
   CHECK(r.pressure == Approx(59.06e9).epsilon(0.03));
   CHECK(r.shock_speed == Approx(5240.0 + 1.4 * 2500.0).epsilon(0.03));
   CHECK(std::abs(r.energy_error) < 0.01);
@@ -243,16 +277,17 @@ namespace {
 // Gray, Monaghan & Swift (2001): L 0.2 m, H 0.02 m clamped at x < 0, rho 1000, E 2 MPa,
 // nu 0.3975, first mode kL = 1.875: thin-plate period 0.254 s (REFERENCE.md section 3).
 struct PlateOptions {
-  int layers = 6;                  // particles through the thickness
+  int layers = 6;  // particles through the thickness
   bool force_correction = true;
-  double hourglass = 0;            // solver.hourglass_stiffness
-  bool mirror_clamp = false;       // clamp particles carry the plate's antisymmetric image velocity
-  double length = 0.2;             // m
+  double hourglass = 0;       // solver.hourglass_stiffness
+  bool mirror_clamp = false;  // clamp particles carry the plate's antisymmetric image velocity
+  double length = 0.2;        // m
   double h_factor = 1.3;
-  double tip_speed = 0.01;         // initial tip speed / bulk sound speed
+  double tip_speed = 0.01;  // initial tip speed / bulk sound speed
   bool artificial_stress = true;
-  const char* dump = nullptr;      // file: x0 y0 ux uy sxx sxy per particle at the largest amplitude
-  bool clamped_both_ends = false;  // a second clamp beyond x = L (first mode kL = 4.730; no free end)
+  const char* dump = nullptr;  // file: x0 y0 ux uy sxx sxy per particle at the largest amplitude
+  bool clamped_both_ends =
+      false;  // a second clamp beyond x = L (first mode kL = 4.730; no free end)
 };
 
 // Returns the period of the first bending mode.
@@ -296,7 +331,8 @@ double plate_period(const PlateOptions& o) {
       if (clamp) {
         clamped.push_back(static_cast<std::int32_t>(ps.size()));
         // The image column, same row: -col-1 for the clamp at x = 0, 2 N - 1 - col beyond x = L.
-        mirror.push_back(static_cast<std::int32_t>(ps.size()) + (col < 0 ? -2 * col - 1 : 2 * plate_columns - 1 - 2 * col));
+        mirror.push_back(static_cast<std::int32_t>(ps.size()) +
+                         (col < 0 ? -2 * col - 1 : 2 * plate_columns - 1 - 2 * col));
       }
       test::add_block(ps, x - dx / 2, x + dx / 2, y - dx / 2, y + dx / 2, dx, 1000, 0, {0, vy, 0},
                       [](double, double) { return true; });
@@ -305,8 +341,10 @@ double plate_period(const PlateOptions& o) {
   for (auto& h : ps.smoothing_length) h = o.h_factor * dx;
   // Clamp and plate are one body (one continuum); the clamp's particles are held fixed.
   Simulation sim(c, ps);
-  if (o.mirror_clamp) sim.fix_particles(clamped, mirror);
-  else sim.fix_particles(clamped);
+  if (o.mirror_clamp)
+    sim.fix_particles(clamped, mirror);
+  else
+    sim.fix_particles(clamped);
   // The first mode's amplitude: the displacement field projected on the mode shape,
   // q = sum m u_y phi / sum m phi^2 (x from the initial position). The projection filters the
   // higher modes the discrete start excites, which shift a single point's zero crossing (the tip
@@ -332,7 +370,8 @@ double plate_period(const PlateOptions& o) {
   };
   double prev = 0, t_prev = 0;
   bool went_up = false;
-  const double T_thin = 0.254 * (L / 0.2) * (L / 0.2) * (both ? std::pow(1.875 / 4.7300407, 2) : 1.0);
+  const double T_thin =
+      0.254 * (L / 0.2) * (L / 0.2) * (both ? std::pow(1.875 / 4.7300407, 2) : 1.0);
   while (sim.time() < 0.8 * T_thin) {
     sim.step();
     REQUIRE_FALSE(sim.health().has_value());
@@ -345,12 +384,13 @@ double plate_period(const PlateOptions& o) {
         const auto id = static_cast<std::size_t>(sim.ids()[i]);
         const auto& st = sim.states()[i];
         out << x_init[id] << ' ' << y0[id] << ' ' << sim.coordinate(0)[i] - x_init[id] << ' '
-            << sim.coordinate(1)[i] - y0[id] << ' ' << st.deviatoric_stress(0, 0) - st.pressure << ' '
-            << st.deviatoric_stress(0, 1) << '\n';
+            << sim.coordinate(1)[i] - y0[id] << ' ' << st.deviatoric_stress(0, 0) - st.pressure
+            << ' ' << st.deviatoric_stress(0, 1) << '\n';
       }
     }
     if (d > 0.25 * V * T_thin / (2 * std::numbers::pi)) went_up = true;
-    if (went_up && prev > 0 && d <= 0) return 2 * (t_prev + (sim.time() - t_prev) * prev / (prev - d));
+    if (went_up && prev > 0 && d <= 0)
+      return 2 * (t_prev + (sim.time() - t_prev) * prev / (prev - d));
     prev = d;
     t_prev = sim.time();
   }
@@ -373,7 +413,8 @@ double plate_period(const PlateOptions& o) {
 // 7.7 % scales as 1/L (the clamp), and the dumped displacement field shows the nodal-integrated
 // gradient's zig-zag (zero-energy) mode: alternate columns' deflection and shear stress
 // differ by up to 40 % near the clamp. The second test stiffens that mode (hourglass control).
-TEST_CASE("elastic oscillating plate: period of the first bending mode", "[verification][oscillating_plate]") {
+TEST_CASE("elastic oscillating plate: period of the first bending mode",
+          "[verification][oscillating_plate]") {
   PlateOptions o;
   const double t6 = plate_period(o);
   o.layers = 12;
@@ -381,8 +422,8 @@ TEST_CASE("elastic oscillating plate: period of the first bending mode", "[verif
   REQUIRE(t6 > 0);
   REQUIRE(t12 > 0);
   const double extrapolated = 2 * t12 - t6;  // first order: T = T_inf + c / layers
-  WARN("oscillating plate (force correction): 6 layers " << t6 << " s, 12 layers " << t12
-                                                         << " s -> extrapolated " << extrapolated << " s");
+  WARN("oscillating plate (force correction): 6 layers "
+       << t6 << " s, 12 layers " << t12 << " s -> extrapolated " << extrapolated << " s");
   CHECK(t12 < t6);  // converging from above, as measured
   // 2.5 % on the finite-element 0.2549 s: the 6/12 extrapolation differs from the 9/12 one by
   // 1.2 % (the convergence is not purely first order at 6 layers). The plain sum
@@ -403,13 +444,15 @@ TEST_CASE("elastic oscillating plate: period of the first bending mode", "[verif
 // (converging slowly towards ~0.262 s: a clamp error of ~3 % is left, see the issue note)
 // Tolerance: the issue's 5 % on the thin-plate 0.254 s; the 12-layer run is 4.6 % long (4.2 %
 // on the finite-element 0.2549 s). Without the hourglass control the run is 8.1 % long.
-TEST_CASE("elastic oscillating plate with hourglass control: one 12-layer run within 5 %", "[verification][oscillating_plate]") {
+TEST_CASE("elastic oscillating plate with hourglass control: one 12-layer run within 5 %",
+          "[verification][oscillating_plate]") {
   PlateOptions o;
   o.layers = 12;
   o.hourglass = 1;
   o.mirror_clamp = true;
   const double t = plate_period(o);
-  WARN("oscillating plate (force correction, hourglass control, mirror clamp), 12 layers: " << t << " s");
+  WARN("oscillating plate (force correction, hourglass control, mirror clamp), 12 layers: "
+       << t << " s");
   CHECK(t == Approx(0.254).epsilon(0.05));
   CHECK(t > 0.2549);  // from above, as measured: the control does not over-stiffen the plate
 }
@@ -443,9 +486,11 @@ namespace {
 // Connected pieces of a body: particles linked closer than 1.5 initial spacings.
 /// Connected pieces of a body (particles closer than link); largest_fraction: the biggest
 /// piece's share of the body's particles.
-int pieces(const Simulation& sim, std::int32_t body, double link, double* largest_fraction = nullptr) {
+int pieces(const Simulation& sim, std::int32_t body, double link,
+           double* largest_fraction = nullptr) {
   std::vector<std::size_t> idx;
-  for (std::size_t i = 0; i < sim.size(); ++i) if (sim.bodies()[i] == body) idx.push_back(i);
+  for (std::size_t i = 0; i < sim.size(); ++i)
+    if (sim.bodies()[i] == body) idx.push_back(i);
   std::vector<int> comp(idx.size(), -1);
   int ncomp = 0;
   for (std::size_t s = 0; s < idx.size(); ++s) {
@@ -459,7 +504,10 @@ int pieces(const Simulation& sim, std::int32_t body, double link, double* larges
         if (comp[b] >= 0) continue;
         const double dx = sim.coordinate(0)[idx[a]] - sim.coordinate(0)[idx[b]];
         const double dy = sim.coordinate(1)[idx[a]] - sim.coordinate(1)[idx[b]];
-        if (dx * dx + dy * dy < link * link) { comp[b] = ncomp; stack.push_back(b); }
+        if (dx * dx + dy * dy < link * link) {
+          comp[b] = ncomp;
+          stack.push_back(b);
+        }
       }
     }
     ++ncomp;
@@ -467,7 +515,9 @@ int pieces(const Simulation& sim, std::int32_t body, double link, double* larges
   std::vector<int> size(ncomp, 0);
   for (int cc : comp) ++size[cc];
   if (largest_fraction != nullptr) {
-    *largest_fraction = idx.empty() ? 0.0 : *std::max_element(size.begin(), size.end()) / static_cast<double>(idx.size());
+    *largest_fraction =
+        idx.empty() ? 0.0
+                    : *std::max_element(size.begin(), size.end()) / static_cast<double>(idx.size());
   }
   return ncomp;
 }
@@ -483,7 +533,8 @@ RingsResult run_rings(bool artificial_stress) {
   // nu 0.3975, rho 1, each approaching at 0.059 c0 (c0 the bulk sound speed).
   const double dx = 0.002;  // 5 particles through the ring wall: coarse, to stay CI-sized
   const auto mats = test::write_test_materials(test::temp_dir("rings"));
-  auto c = test::make_case(Dimension::planar, dx, 1.0, {{"left", "rubber"}, {"right", "rubber"}}, mats);
+  auto c =
+      test::make_case(Dimension::planar, dx, 1.0, {{"left", "rubber"}, {"right", "rubber"}}, mats);
   c.solver.artificial_stress = artificial_stress;
   const double c0 = std::sqrt(1e7 / (3 * (1 - 2 * 0.3975)) / 1.0);
   const double v = 0.059 * c0;
@@ -491,8 +542,8 @@ RingsResult run_rings(bool artificial_stress) {
   const double gap = 2 * dx, xc = 0.04 + gap / 2;
   for (int side = 0; side < 2; ++side) {
     const double cx = side == 0 ? -xc : xc;
-    test::add_block(ps, cx - 0.041, cx + 0.041, -0.041, 0.041, dx, 1.0, side, {side == 0 ? v : -v, 0, 0},
-                    [&](double x, double y) {
+    test::add_block(ps, cx - 0.041, cx + 0.041, -0.041, 0.041, dx, 1.0, side,
+                    {side == 0 ? v : -v, 0, 0}, [&](double x, double y) {
                       const double r = std::hypot(x - cx, y);
                       return r >= 0.03 && r <= 0.04;
                     });
@@ -504,7 +555,10 @@ RingsResult run_rings(bool artificial_stress) {
   auto com_vx = [&](std::int32_t body) {
     double m = 0, p = 0;
     for (std::size_t i = 0; i < sim.size(); ++i)
-      if (sim.bodies()[i] == body) { m += sim.masses()[i]; p += sim.masses()[i] * sim.velocity(0)[i]; }
+      if (sim.bodies()[i] == body) {
+        m += sim.masses()[i];
+        p += sim.masses()[i] * sim.velocity(0)[i];
+      }
     return p / m;
   };
   while (sim.time() < t_end) {
@@ -525,9 +579,9 @@ RingsResult run_rings(bool artificial_stress) {
 // one core for both runs.
 TEST_CASE("colliding rubber rings bounce intact with artificial stress", "[verification][rings]") {
   const auto on = run_rings(true);
-  WARN("rings with artificial stress: pieces " << on.pieces_left << " + " << on.pieces_right << ", largest "
-                                               << on.intact_left << " / " << on.intact_right
-                                               << ", left ring velocity after " << on.velocity_after << " m/s");
+  WARN("rings with artificial stress: pieces "
+       << on.pieces_left << " + " << on.pieces_right << ", largest " << on.intact_left << " / "
+       << on.intact_right << ", left ring velocity after " << on.velocity_after << " m/s");
   // Intact: the largest piece holds >= 99 % of each ring's 548 particles. Measured: one ring
   // whole, the other sheds a single surface particle at the contact (1 / 548); without artificial
   // stress the rings break into pieces of 25-55 %.
@@ -537,9 +591,9 @@ TEST_CASE("colliding rubber rings bounce intact with artificial stress", "[verif
   const auto off = run_rings(false);
   // Without it the tensile instability breaks the rings (GMS 2001 fig. 5); recorded, not asserted
   // beyond "it is at least not better".
-  WARN("rings without artificial stress: pieces " << off.pieces_left << " + " << off.pieces_right << ", largest "
-                                                  << off.intact_left << " / " << off.intact_right
-                                                  << ", left ring velocity after " << off.velocity_after << " m/s");
+  WARN("rings without artificial stress: pieces "
+       << off.pieces_left << " + " << off.pieces_right << ", largest " << off.intact_left << " / "
+       << off.intact_right << ", left ring velocity after " << off.velocity_after << " m/s");
   CHECK(off.pieces_left + off.pieces_right >= on.pieces_left + on.pieces_right);
   CHECK(std::min(off.intact_left, off.intact_right) < 0.99);  // the tensile instability shows
 }
@@ -547,23 +601,23 @@ TEST_CASE("colliding rubber rings bounce intact with artificial stress", "[verif
 namespace {
 
 // A sphere-on-plate case from the layout generator (Al 6061-T6 on Al 6061-T6, elastic-plastic).
-geometry::Case sphere_on_plate(Dimension dim, double spacing, double diameter, double velocity,
-                               double thickness, double width, double end_time) {
+core::Case sphere_on_plate(Dimension dim, double spacing, double diameter, double velocity,
+                           double thickness, double width, double end_time) {
   const auto mats = test::write_test_materials(test::temp_dir("sphere"));
-  geometry::Case c;
+  core::Case c;
   c.name = "sphere-on-plate";
   c.dimension = dim;
   c.spacing_m = spacing;
   c.end_time_s = end_time;
-  c.lattice = dim == Dimension::three_d ? geometry::Lattice::cubic : geometry::Lattice::square;
-  c.symmetry = dim == Dimension::three_d ? geometry::Symmetry::quarter : geometry::Symmetry::none;
+  c.lattice = dim == Dimension::three_d ? core::Lattice::cubic : core::Lattice::square;
+  c.symmetry = dim == Dimension::three_d ? core::Symmetry::quarter : core::Symmetry::none;
   c.materials_dir = mats;
   c.projectile.material = "Al6061-T6";
-  c.projectile.shape = geometry::ProjectileShape::sphere;
+  c.projectile.shape = core::ProjectileShape::sphere;
   c.projectile.diameter_m = diameter;
   c.projectile.velocity_m_s = velocity;
   c.projectile.standoff_m = 0.5 * spacing;
-  geometry::Layer plate;
+  core::Layer plate;
   plate.name = "plate";
   plate.material = "Al6061-T6";
   plate.thickness_m = thickness;
@@ -598,7 +652,8 @@ Penetration run_penetration(Dimension dim) {
 
 }  // namespace
 
-TEST_CASE("the force correction in axisymmetric and 3-D impacts: stable, momentum and energy kept", "[verification][force_correction]") {
+TEST_CASE("the force correction in axisymmetric and 3-D impacts: stable, momentum and energy kept",
+          "[verification][force_correction]") {
   // Mirror ghosts carry C (axis, symmetry planes) and the ring-mass weights rho~_i / rho~_j enter
   // the axisymmetric pair force; a 6 mm sphere at 3 km/s on 4 mm, 1 mm spacing, 2 us.
   for (const auto dim : {Dimension::axisymmetric, Dimension::three_d}) {
@@ -622,7 +677,8 @@ TEST_CASE("the force correction in axisymmetric and 3-D impacts: stable, momentu
 TEST_CASE("axisymmetric and 3-D sphere-on-plate impacts agree", "[verification][axisymmetric]") {
   const auto axi = run_penetration(Dimension::axisymmetric);
   const auto three = run_penetration(Dimension::three_d);
-  WARN("axisymmetric: tip depth " << axi.crater_depth * 1e3 << " mm, residual velocity " << axi.residual_velocity
+  WARN("axisymmetric: tip depth " << axi.crater_depth * 1e3 << " mm, residual velocity "
+                                  << axi.residual_velocity
                                   << " m/s; 3-D (quarter): " << three.crater_depth * 1e3 << " mm, "
                                   << three.residual_velocity << " m/s");
   // 5 % (issue 3) of the penetration depth and of the impact velocity: the two discretisations
@@ -631,7 +687,8 @@ TEST_CASE("axisymmetric and 3-D sphere-on-plate impacts agree", "[verification][
   CHECK(std::abs(axi.residual_velocity - three.residual_velocity) < 0.05 * 3000.0);
 }
 
-TEST_CASE("restart from a checkpoint equals the uninterrupted run bit for bit", "[verification][restart]") {
+TEST_CASE("restart from a checkpoint equals the uninterrupted run bit for bit",
+          "[verification][restart]") {
   auto c = sphere_on_plate(Dimension::axisymmetric, 0.5e-3, 4e-3, 3000.0, 2e-3, 12e-3, 0.6e-6);
   const auto layout = geometry::generate_layout(c);
   const auto dir = test::temp_dir("restart");
@@ -657,7 +714,7 @@ TEST_CASE("restart from a checkpoint equals the uninterrupted run bit for bit", 
 TEST_CASE("one and two threads give the same run bit for bit", "[verification][threads]") {
   // Both kernels: each has its own branch of the gradient pass's batched kernel factors, which
   // must round as the scalar evaluation of the block-boundary pairs does.
-  for (const auto kernel : {geometry::KernelKind::wendland_c2, geometry::KernelKind::cubic_spline}) {
+  for (const auto kernel : {core::KernelKind::wendland_c2, core::KernelKind::cubic_spline}) {
     auto c = sphere_on_plate(Dimension::planar, 0.25e-3, 4e-3, 3000.0, 2e-3, 12e-3, 0.4e-6);
     c.solver.kernel = kernel;
     const auto layout = geometry::generate_layout(c);
@@ -670,14 +727,15 @@ TEST_CASE("one and two threads give the same run bit for bit", "[verification][t
     const auto one = run(1);
     const auto two = run(2);
     omp_set_num_threads(2);
-    INFO("kernel " << geometry::to_string(kernel));
+    INFO("kernel " << core::to_string(kernel));
     REQUIRE(one.position == two.position);
     REQUIRE(one.velocity == two.velocity);
     REQUIRE(one.pressure == two.pressure);
   }
 }
 
-TEST_CASE("the AVX2 + FMA pair passes agree with the baseline ones to round-off", "[verification][threads]") {
+TEST_CASE("the AVX2 + FMA pair passes agree with the baseline ones to round-off",
+          "[verification][threads]") {
   // Simulation picks the AVX2 + FMA build of the pair passes where the CPU has it; fused
   // multiply-adds round differently, nothing else differs. A 3 km/s impact to 0.4 us (~170
   // steps, shock and plasticity included): positions within 1e-12 of the plate width,
@@ -712,7 +770,8 @@ TEST_CASE("the AVX2 + FMA pair passes agree with the baseline ones to round-off"
     pmax = std::max(pmax, std::abs(base.pressure[i]));
     identical = identical && base.pressure[i] == fast.pressure[i];
   }
-  WARN("FMA vs baseline passes: max |dx| " << dx << " m, |dv| " << dv << " m/s, |dp| " << dp << " Pa (peak " << pmax << ")");
+  WARN("FMA vs baseline passes: max |dx| " << dx << " m, |dv| " << dv << " m/s, |dp| " << dp
+                                           << " Pa (peak " << pmax << ")");
   CHECK(!identical);  // the two builds did run different code
   CHECK(dx < 1e-12 * 12e-3);
   CHECK(dv < 1e-9 * 3000.0);
@@ -735,7 +794,8 @@ Simulation free_bending_plate() {
   for (double y = 0.5 * dx; y < H; y += dx) {
     for (double x = 0.5 * dx; x < L; x += dx) {
       test::add_block(ps, x - dx / 2, x + dx / 2, y - dx / 2, y + dx / 2, dx, 1000, 0,
-                      {0, V * std::sin(std::numbers::pi * x / L) + 0.25 * V, 0}, [](double, double) { return true; });
+                      {0, V * std::sin(std::numbers::pi * x / L) + 0.25 * V, 0},
+                      [](double, double) { return true; });
     }
   }
   return Simulation(c, ps);
@@ -743,8 +803,10 @@ Simulation free_bending_plate() {
 
 }  // namespace
 
-TEST_CASE("hourglass control keeps momentum and energy, restarts bit for bit, is thread-count independent",
-          "[verification][hourglass]") {
+TEST_CASE(
+    "hourglass control keeps momentum and energy, restarts bit for bit, is thread-count "
+    "independent",
+    "[verification][hourglass]") {
   Simulation a = free_bending_plate();
   const auto p0 = a.momentum();
   const double e0 = a.energy().total();
@@ -760,7 +822,8 @@ TEST_CASE("hourglass control keeps momentum and energy, restarts bit for bit, is
   CHECK(std::abs(p1[0] - p0[0]) < 1e-10 * std::abs(p0[1]));
   CHECK(std::abs(p1[1] - p0[1]) < 1e-10 * std::abs(p0[1]));
   const double e1 = a.energy().total();
-  WARN("free plate with hourglass control: energy change " << (e1 - e0) / e0 << " over " << a.steps() << " steps");
+  WARN("free plate with hourglass control: energy change " << (e1 - e0) / e0 << " over "
+                                                           << a.steps() << " steps");
   CHECK(std::abs(e1 - e0) < 1e-3 * e0);
 
   Simulation b = Simulation::from_checkpoint(a.case_definition(), dir / "checkpoint.h5");
@@ -781,7 +844,8 @@ TEST_CASE("hourglass control keeps momentum and energy, restarts bit for bit, is
   REQUIRE(one.snapshot().velocity == two.snapshot().velocity);
 }
 
-TEST_CASE("density floor: a gas block expanding into vacuum stops at rho_init / 2^d", "[unit][density_floor]") {
+TEST_CASE("density floor: a gas block expanding into vacuum stops at rho_init / 2^d",
+          "[unit][density_floor]") {
   // A hot ideal-gas square (rho 1, p 1) in vacuum: its edge particles lose neighbours and their
   // continuity density keeps falling while h is clamped at 2 h0. Below rho_init (h0 / 2 h0)^2 =
   // rho_init / 4 a particle's volume exceeds what its kernel reaches; the solver holds it there.
@@ -790,7 +854,8 @@ TEST_CASE("density floor: a gas block expanding into vacuum stops at rho_init / 
   auto c = test::make_case(Dimension::planar, dx, 1.0, {{"gas", "gas"}}, mats);
   c.solver.artificial_stress = false;
   auto ps = test::empty_set(Dimension::planar, {"gas"}, dx);
-  test::add_block(ps, -0.5, 0.5, -0.5, 0.5, dx, 1.0, 0, {0, 0, 0}, [](double, double) { return true; });
+  test::add_block(ps, -0.5, 0.5, -0.5, 0.5, dx, 1.0, 0, {0, 0, 0},
+                  [](double, double) { return true; });
   ps.scalars["specific_internal_energy"] = std::vector<double>(ps.size(), 1.0 / 0.4);
   Simulation sim(c, ps);
   double min_ratio = 1;

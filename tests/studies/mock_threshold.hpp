@@ -20,7 +20,8 @@ inline WhippleShield mock_shield() {
 }
 
 inline double mock_critical_diameter(double velocity_m_s, double angle_rad) {
-  return mock_threshold_factor * whipple_critical_diameter(mock_shield(), 2800.0, velocity_m_s, angle_rad);
+  return mock_threshold_factor *
+         whipple_critical_diameter(mock_shield(), 2800.0, velocity_m_s, angle_rad);
 }
 
 }  // namespace sphield::studies::testing

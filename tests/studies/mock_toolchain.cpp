@@ -7,6 +7,9 @@
 // test can count how often each case ran. With $SPHIELD_MOCK_SLOW_DEBRIS set, a run that holds
 // reports its debris short of the rear wall until it has been continued once (sphield-solve
 // --restart RUN/checkpoint.h5 with a later case.end_time), as slow debris does.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,9 +21,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include "mock_threshold.hpp"
 
@@ -46,7 +46,8 @@ std::optional<std::pair<std::string, double>> parse_set(const std::string& a) {
   if (eq == std::string::npos) return std::nullopt;
   std::string key = a.substr(0, eq);
   std::string value = a.substr(eq + 1);
-  if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+  if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+    value = value.substr(1, value.size() - 2);
   std::size_t used = 0;
   double v = 0;
   try {
@@ -55,8 +56,10 @@ std::optional<std::pair<std::string, double>> parse_set(const std::string& a) {
     return std::nullopt;
   }
   const std::string unit = value.substr(used);
-  const std::map<std::string, std::string> expected = {
-      {"projectile.diameter", " m"}, {"projectile.velocity", " m/s"}, {"projectile.angle", " rad"}, {"case.spacing", " m"}};
+  const std::map<std::string, std::string> expected = {{"projectile.diameter", " m"},
+                                                       {"projectile.velocity", " m/s"},
+                                                       {"projectile.angle", " rad"},
+                                                       {"case.spacing", " m"}};
   const auto it = expected.find(key);
   if (it != expected.end() && unit != it->second) return std::nullopt;
   return std::pair{key, v};
@@ -101,7 +104,8 @@ int main(int argc, char** argv) {
   }
   nap();
   if (mode == "sphield-layout") {
-    if (a.positional.size() != 1 || !fs::is_regular_file(a.positional[0])) return fail("layout: CASE missing");
+    if (a.positional.size() != 1 || !fs::is_regular_file(a.positional[0]))
+      return fail("layout: CASE missing");
     if (!a.options.contains("-o")) return fail("layout: -o missing");
     for (const char* k : {"projectile.diameter", "projectile.velocity", "projectile.angle"}) {
       if (!a.sets.contains(k)) return fail(std::string("layout: no --set ") + k);
@@ -110,47 +114,60 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (mode == "sphield-solve" && a.options.contains("--restart")) {
-    if (a.positional.size() != 1 || !fs::is_regular_file(a.positional[0])) return fail("restart: CASE missing");
+    if (a.positional.size() != 1 || !fs::is_regular_file(a.positional[0]))
+      return fail("restart: CASE missing");
     if (!fs::is_regular_file(a.options.at("--restart"))) return fail("restart: no checkpoint");
     if (!a.sets.contains("case.end_time")) return fail("restart: no --set case.end_time");
     const fs::path run = a.options.at("-o");
-    if (!fs::is_regular_file(run / "mock_solve.txt")) return fail("restart: not the run of the checkpoint");
+    if (!fs::is_regular_file(run / "mock_solve.txt"))
+      return fail("restart: not the run of the checkpoint");
     std::ofstream(run / "extended", std::ios::app) << a.sets.at("case.end_time") << "\n";
-    std::ofstream(run / "summary.json") << "{\"status\": \"completed\", \"simulated_time_s\": " << a.sets.at("case.end_time") << "}\n";
+    std::ofstream(run / "summary.json")
+        << "{\"status\": \"completed\", \"simulated_time_s\": " << a.sets.at("case.end_time")
+        << "}\n";
     return 0;
   }
   if (mode == "sphield-solve") {
-    if (a.positional.size() != 1 || !fs::is_regular_file(a.positional[0])) return fail("solve: CASE missing");
-    if (!a.options.contains("--layout") || !fs::is_regular_file(a.options.at("--layout"))) return fail("solve: no layout");
-    if (!a.options.contains("--threads") || !a.options.contains("-o")) return fail("solve: --threads/-o missing");
+    if (a.positional.size() != 1 || !fs::is_regular_file(a.positional[0]))
+      return fail("solve: CASE missing");
+    if (!a.options.contains("--layout") || !fs::is_regular_file(a.options.at("--layout")))
+      return fail("solve: no layout");
+    if (!a.options.contains("--threads") || !a.options.contains("-o"))
+      return fail("solve: --threads/-o missing");
     const char* omp = std::getenv("OMP_NUM_THREADS");
-    if (omp == nullptr || a.options.at("--threads") != omp) return fail("solve: OMP_NUM_THREADS != --threads");
+    if (omp == nullptr || a.options.at("--threads") != omp)
+      return fail("solve: OMP_NUM_THREADS != --threads");
     const fs::path run = a.options.at("-o");
     fs::create_directories(run);
-    std::ofstream(run / "mock_solve.txt") << a.sets.at("projectile.diameter") << " " << a.sets.at("projectile.velocity")
-                                           << " " << a.sets.at("projectile.angle") << "\n";
+    std::ofstream(run / "mock_solve.txt")
+        << a.sets.at("projectile.diameter") << " " << a.sets.at("projectile.velocity") << " "
+        << a.sets.at("projectile.angle") << "\n";
     const double end = a.sets.contains("case.end_time") ? a.sets.at("case.end_time") : 30e-6;
-    std::ofstream(run / "summary.json") << "{\"status\": \"completed\", \"simulated_time_s\": " << end << "}\n";
+    std::ofstream(run / "summary.json")
+        << "{\"status\": \"completed\", \"simulated_time_s\": " << end << "}\n";
     std::ofstream(run / "checkpoint.h5") << "mock checkpoint\n";
     return 0;
   }
   if (mode == "sphield-post") {
-    if (a.positional.size() != 1 || !a.options.contains("-o")) return fail("post: RUN/ or -o missing");
+    if (a.positional.size() != 1 || !a.options.contains("-o"))
+      return fail("post: RUN/ or -o missing");
     std::ifstream in(fs::path(a.positional[0]) / "mock_solve.txt");
     double d = 0, v = 0, angle = 0;
     if (!(in >> d >> v >> angle)) return fail("post: no mock_solve.txt");
     const bool perforated = d >= sphield::studies::testing::mock_critical_diameter(v, angle);
     const bool short_of_wall = !perforated && std::getenv("SPHIELD_MOCK_SLOW_DEBRIS") != nullptr &&
                                !fs::exists(fs::path(a.positional[0]) / "extended");
-    std::ofstream(a.options.at("-o")) << "{\"perforated\": " << (perforated ? "true" : "false")
-                                      << ", \"failure_mode\": \"" << (perforated ? "perforation" : "none") << "\""
-                                      << (short_of_wall ? ", \"debris_cloud\": {\"leading_edge_position_m\": 0.05, "
-                                                          "\"leading_edge_velocity_m_s\": 1000.0}, "
-                                                          "\"rear_wall_loading\": {\"peak_debris_mass_kg\": 0.0}"
-                                                        : "")
-                                      << "}\n";
+    std::ofstream(a.options.at("-o"))
+        << "{\"perforated\": " << (perforated ? "true" : "false") << ", \"failure_mode\": \""
+        << (perforated ? "perforation" : "none") << "\""
+        << (short_of_wall ? ", \"debris_cloud\": {\"leading_edge_position_m\": 0.05, "
+                            "\"leading_edge_velocity_m_s\": 1000.0}, "
+                            "\"rear_wall_loading\": {\"peak_debris_mass_kg\": 0.0}"
+                          : "")
+        << "}\n";
     if (const char* log = std::getenv("SPHIELD_MOCK_LOG")) {
-      const std::string line = fs::current_path().filename().string() + " post " + std::to_string(getpid()) + "\n";
+      const std::string line =
+          fs::current_path().filename().string() + " post " + std::to_string(getpid()) + "\n";
       const int fd = open(log, O_WRONLY | O_CREAT | O_APPEND, 0644);
       if (fd >= 0) {
         [[maybe_unused]] const ssize_t n = write(fd, line.data(), line.size());

@@ -57,13 +57,15 @@ width = "80 mm"
 )";
 
 /// A small bisection study over the mock case.
-inline std::string mock_study_toml(const std::string& extra_study_keys = "", const std::string& tail = "") {
+inline std::string mock_study_toml(const std::string& extra_study_keys = "",
+                                   const std::string& tail = "") {
   return std::string(R"([study]
 name = "mock"
 case = "cases/mock-whipple.toml"
 mode = "bisection"
 velocities = ["3 km/s", "5 km/s", "7 km/s"]
-)") + extra_study_keys + R"(
+)") + extra_study_keys +
+         R"(
 [study.bisection]
 relative_tolerance = 0.05
 
@@ -83,9 +85,12 @@ class StudyFixture {
     root_ = std::filesystem::temp_directory_path() /
             ("sphield-study-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
     std::filesystem::remove_all(root_);
-    write_file(root_ / "materials" / "MockAl2017.toml", "[material]\nname = \"MockAl2017\"\ndensity = \"2800 kg/m^3\"\n");
-    write_file(root_ / "materials" / "MockAl6061.toml", "[material]\nname = \"MockAl6061\"\ndensity = \"2713 kg/m^3\"\n");
-    write_file(root_ / "materials" / "MockAl2219.toml", "[material]\nname = \"MockAl2219\"\ndensity = \"2851 kg/m^3\"\n");
+    write_file(root_ / "materials" / "MockAl2017.toml",
+               "[material]\nname = \"MockAl2017\"\ndensity = \"2800 kg/m^3\"\n");
+    write_file(root_ / "materials" / "MockAl6061.toml",
+               "[material]\nname = \"MockAl6061\"\ndensity = \"2713 kg/m^3\"\n");
+    write_file(root_ / "materials" / "MockAl2219.toml",
+               "[material]\nname = \"MockAl2219\"\ndensity = \"2851 kg/m^3\"\n");
     write_file(root_ / "cases" / "mock-whipple.toml", mock_case_toml);
     if (const char* m = std::getenv("SPHIELD_MATERIALS")) saved_materials_ = m;
     setenv("SPHIELD_MATERIALS", (root_ / "materials").c_str(), 1);

@@ -1,9 +1,8 @@
 // The ballistic-limit search on mock perforation functions with a known threshold d_c(v):
 // perforated iff d >= d_c(v). The expected number of rounds follows from the geometric split:
 // each bisection round takes the bracket ratio U/L to its (n+1)-th root.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "studies/ballistic_search.hpp"
@@ -49,7 +48,8 @@ void check_converged_on_threshold(const st::BallisticLimitSearch& s, double dc, 
 
 }  // namespace
 
-TEST_CASE("search with 1 worker converges on a threshold inside the BLE bracket", "[unit][search]") {
+TEST_CASE("search with 1 worker converges on a threshold inside the BLE bracket",
+          "[unit][search]") {
   st::SearchSettings set;
   set.relative_tolerance = 0.05;
   set.diameters_per_round = 1;
@@ -80,7 +80,8 @@ TEST_CASE("search with N workers evaluates N diameters per round", "[unit][searc
       CHECK(s.rounds() == expected);
       CHECK(static_cast<int>(s.runs().size()) == n * expected);
       for (int r = 0; r < s.rounds(); ++r) {
-        CHECK(std::count_if(s.runs().begin(), s.runs().end(), [&](const st::SearchRun& run) { return run.round == r; }) == n);
+        CHECK(std::count_if(s.runs().begin(), s.runs().end(),
+                            [&](const st::SearchRun& run) { return run.round == r; }) == n);
       }
     }
   }
@@ -89,7 +90,8 @@ TEST_CASE("search with N workers evaluates N diameters per round", "[unit][searc
   CHECK(expected_rounds(std::pow(2.0, 1.0 / 3.0), 1, 4, 0.05) == 2);
 }
 
-TEST_CASE("search widens geometrically when the BLE bracket misses the threshold", "[unit][search]") {
+TEST_CASE("search widens geometrically when the BLE bracket misses the threshold",
+          "[unit][search]") {
   st::SearchSettings set;
   set.diameters_per_round = 1;
   const double v = 5000.0;
@@ -144,7 +146,8 @@ TEST_CASE("search widens geometrically when the BLE bracket misses the threshold
   }
 }
 
-TEST_CASE("search reports non-monotonic outcomes and keeps the conservative bracket", "[unit][search]") {
+TEST_CASE("search reports non-monotonic outcomes and keeps the conservative bracket",
+          "[unit][search]") {
   // Perforates above d_c except in a band [1.3 d_c, 1.5 d_c] where it holds.
   const double v = 5000.0;
   const double dc = threshold(v);
@@ -159,7 +162,8 @@ TEST_CASE("search reports non-monotonic outcomes and keeps the conservative brac
   const auto inv = s.inversions();
   REQUIRE(!inv.empty());
   CHECK(inv.front().perforated_diameter_m < inv.front().not_perforated_diameter_m);
-  CHECK(inv.front().not_perforated_diameter_m == Approx(1.25 * 0.7 * std::pow(2.0, 2.0 / 3.0) * dc).epsilon(1e-5));
+  CHECK(inv.front().not_perforated_diameter_m ==
+        Approx(1.25 * 0.7 * std::pow(2.0, 2.0 / 3.0) * dc).epsilon(1e-5));
   REQUIRE(s.status() == st::SearchStatus::converged);
   CHECK(*s.bracket().lower_m < dc);
   CHECK(*s.bracket().upper_m >= dc);
@@ -178,12 +182,13 @@ TEST_CASE("search stops on max_runs, diameter limits and failed runs", "[unit][s
 
   st::SearchSettings limited;
   limited.max_diameter_m = 2.0 * dc / 10.0;
-  const st::BallisticLimitSearch unbracketed = st::run_search(limited, dc / 10.0, v, 0.0, monotonic);
+  const st::BallisticLimitSearch unbracketed =
+      st::run_search(limited, dc / 10.0, v, 0.0, monotonic);
   CHECK(unbracketed.status() == st::SearchStatus::unbracketed);
   CHECK_FALSE(unbracketed.bracket().closed());
 
-  const st::BallisticLimitSearch failing =
-      st::run_search(st::SearchSettings{}, dc, v, 0.0, [](double, double, double) { return st::Verdict::failed; });
+  const st::BallisticLimitSearch failing = st::run_search(
+      st::SearchSettings{}, dc, v, 0.0, [](double, double, double) { return st::Verdict::failed; });
   CHECK(failing.status() == st::SearchStatus::failed_run);
   CHECK(failing.runs().size() == 1);
 

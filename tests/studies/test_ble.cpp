@@ -3,9 +3,8 @@
 // stuffed-Whipple values match pyBLOSSUM's reference sheet, S. Ryan, MIT licence).
 // Tolerance 1e-3 relative (issue 7): the reference values are printed with four to six digits,
 // so their own rounding is <= 2e-4 relative.
-#include <catch2/catch.hpp>
-
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -63,7 +62,9 @@ st::TripleWallShield triple() {
 }
 }  // namespace
 
-TEST_CASE("Whipple BLE reproduces the worked table at 0 and 45 deg (Christiansen 1993 fig. 2 shield)", "[unit][ble]") {
+TEST_CASE(
+    "Whipple BLE reproduces the worked table at 0 and 45 deg (Christiansen 1993 fig. 2 shield)",
+    "[unit][ble]") {
   const std::array<double, 6> v = {2, 3, 5, 7, 10, 15};
   const std::array<double, 6> dc0 = {0.3391, 0.2625, 0.4535, 0.6442, 0.5079, 0.3876};
   const std::array<double, 6> dc45 = {0.5862, 0.4538, 0.4020, 0.5010, 0.6399, 0.4883};
@@ -80,16 +81,18 @@ TEST_CASE("Whipple BLE rejects the wrong (cos)^(5/6), rho_p^(-1/9) transcription
   // At 45 deg, 2 km/s the ballistic branch has (cos 45)^(5/3) = 0.561 in the denominator; the
   // wrong (cos)^(5/6) = 0.749 would give 0.5862 * (0.561/0.749)^(18/19) = 0.447 cm.
   const double d = st::whipple_critical_diameter(c93(), rho_al, 2.0 * km_s, 45.0 * deg);
-  const double wrong = 0.5862 * cm * std::pow(std::pow(std::cos(45 * deg), 5.0 / 3.0) /
-                                                  std::pow(std::cos(45 * deg), 5.0 / 6.0),
-                                              18.0 / 19.0);
+  const double wrong =
+      0.5862 * cm *
+      std::pow(std::pow(std::cos(45 * deg), 5.0 / 3.0) / std::pow(std::cos(45 * deg), 5.0 / 6.0),
+               18.0 / 19.0);
   CHECK(rel(d, wrong) > 0.2);
 }
 
 TEST_CASE("Whipple sizing equations: the worked inverse check", "[unit][ble]") {
   // d = 1 cm, ρp = ρb = 2.7, S = 10 cm, V_n = 7 km/s, σ = 70 ksi -> tb 0.2500, tw 0.5535 cm.
   const double sigma = 70.0 * st::pa_per_ksi;
-  const st::WhippleSizing sz = st::whipple_sizing(1.0 * cm, 2700.0, 2700.0, 10.0 * cm, 7.0 * km_s, sigma);
+  const st::WhippleSizing sz =
+      st::whipple_sizing(1.0 * cm, 2700.0, 2700.0, 10.0 * cm, 7.0 * km_s, sigma);
   CHECK(rel(sz.bumper_thickness_m, 0.2500 * cm) < 1e-3);
   CHECK(rel(sz.rear_wall_thickness_m, 0.5535 * cm) < 1e-3);
   st::WhippleShield s;
@@ -100,7 +103,8 @@ TEST_CASE("Whipple sizing equations: the worked inverse check", "[unit][ble]") {
   s.rear_wall_yield_pa = sigma;
   CHECK(rel(st::whipple_critical_diameter(s, 2700.0, 7.0 * km_s, 0.0), 1.0001 * cm) < 1e-3);
   // S/d >= 30 switches c_b to 0.20.
-  const st::WhippleSizing far = st::whipple_sizing(1.0 * cm, 2700.0, 2700.0, 30.0 * cm, 7.0 * km_s, sigma);
+  const st::WhippleSizing far =
+      st::whipple_sizing(1.0 * cm, 2700.0, 2700.0, 30.0 * cm, 7.0 * km_s, sigma);
   CHECK(rel(far.bumper_thickness_m, 0.20 * cm) < 1e-12);
 }
 
@@ -132,33 +136,41 @@ TEST_CASE("Whipple BLE uses d_c(65 deg) above 65 deg", "[unit][ble]") {
     // Below the cutoff the angle still matters.
     CHECK(st::whipple_critical_diameter(c93(), rho_al, v * km_s, 60.0 * deg) != d65);
   }
-  CHECK_THROWS_AS(st::whipple_critical_diameter(c93(), rho_al, 5 * km_s, 90.0 * deg), std::invalid_argument);
+  CHECK_THROWS_AS(st::whipple_critical_diameter(c93(), rho_al, 5 * km_s, 90.0 * deg),
+                  std::invalid_argument);
   st::WhippleShield bad = c93();
   bad.rear_wall_thickness_m = -1e-3;
   CHECK_THROWS_AS(st::whipple_critical_diameter(bad, rho_al, 5 * km_s, 0.0), std::invalid_argument);
 }
 
-TEST_CASE("Stuffed Whipple BLE reproduces the worked numbers (pyBLOSSUM reference sheet)", "[unit][ble]") {
+TEST_CASE("Stuffed Whipple BLE reproduces the worked numbers (pyBLOSSUM reference sheet)",
+          "[unit][ble]") {
   const std::array<double, 5> v = {1, 3, 5, 7, 10};
   const std::array<double, 5> dc = {1.48622, 0.84319, 1.12900, 1.31058, 1.16367};
   for (std::size_t i = 0; i < v.size(); ++i) {
     INFO("V = " << v[i] << " km/s");
-    CHECK(rel(st::stuffed_whipple_critical_diameter(stuffed(), rho_al, v[i] * km_s, 0.0), dc[i] * cm) < 1e-3);
+    CHECK(rel(st::stuffed_whipple_critical_diameter(stuffed(), rho_al, v[i] * km_s, 0.0),
+              dc[i] * cm) < 1e-3);
   }
-  CHECK(rel(st::stuffed_whipple_critical_diameter(stuffed(), rho_al, 7 * km_s, 45 * deg), 1.37031 * cm) < 1e-3);
+  CHECK(rel(st::stuffed_whipple_critical_diameter(stuffed(), rho_al, 7 * km_s, 45 * deg),
+            1.37031 * cm) < 1e-3);
   // K_H = 0.45 scales the hypervelocity branch by 0.75.
   st::StuffedWhippleShield light = stuffed();
   light.k_h = 0.45;
-  CHECK(rel(st::stuffed_whipple_critical_diameter(light, rho_al, 10 * km_s, 0.0), 0.75 * 1.16367 * cm) < 1e-3);
+  CHECK(rel(st::stuffed_whipple_critical_diameter(light, rho_al, 10 * km_s, 0.0),
+            0.75 * 1.16367 * cm) < 1e-3);
 }
 
-TEST_CASE("Stuffed Whipple BLE is continuous at its regime boundaries, no 65 deg cutoff", "[unit][ble]") {
+TEST_CASE("Stuffed Whipple BLE is continuous at its regime boundaries, no 65 deg cutoff",
+          "[unit][ble]") {
   for (double angle : {0.0, 45.0 * deg, 70.0 * deg}) {
     const double c = std::cos(angle);
     for (double v_km_s : {2.6 / std::sqrt(c), 6.5 * std::pow(c, -0.75)}) {
       INFO("angle " << angle / deg << " deg, V " << v_km_s);
-      const double below = st::stuffed_whipple_critical_diameter(stuffed(), rho_al, v_km_s * km_s * (1 - 1e-10), angle);
-      const double above = st::stuffed_whipple_critical_diameter(stuffed(), rho_al, v_km_s * km_s * (1 + 1e-10), angle);
+      const double below = st::stuffed_whipple_critical_diameter(
+          stuffed(), rho_al, v_km_s * km_s * (1 - 1e-10), angle);
+      const double above = st::stuffed_whipple_critical_diameter(
+          stuffed(), rho_al, v_km_s * km_s * (1 + 1e-10), angle);
       CHECK(rel(below, above) < 1e-8);
     }
   }
@@ -176,15 +188,20 @@ TEST_CASE("ESA triple-wall BLE: hand values and continuity at 3 and 7 km/s", "[u
   //    denominator K1 ρp^0.5 V S^-0.5 ρb^0.167 = 0.118576 * 1.673320 * 10 * 0.313112 * 1.181325
   //      = 0.733940;  d_c = (0.32 / 0.733940)^(1/1.5) = 0.435997^(2/3) = 0.57499 cm.
   //  V = 5: (0.5 * d_c(3) + 0.5 * d_c(7)) with d_c(3) = 0.49256, d_c(7) = 0.72934 -> 0.61095 cm.
-  CHECK(rel(st::triple_wall_critical_diameter(triple(), rho_al, 2 * km_s, 0.0), 0.63625 * cm) < 1e-3);
-  CHECK(rel(st::triple_wall_critical_diameter(triple(), rho_al, 10 * km_s, 0.0), 0.57499 * cm) < 1e-3);
-  CHECK(rel(st::triple_wall_critical_diameter(triple(), rho_al, 5 * km_s, 0.0), 0.61095 * cm) < 1e-3);
+  CHECK(rel(st::triple_wall_critical_diameter(triple(), rho_al, 2 * km_s, 0.0), 0.63625 * cm) <
+        1e-3);
+  CHECK(rel(st::triple_wall_critical_diameter(triple(), rho_al, 10 * km_s, 0.0), 0.57499 * cm) <
+        1e-3);
+  CHECK(rel(st::triple_wall_critical_diameter(triple(), rho_al, 5 * km_s, 0.0), 0.61095 * cm) <
+        1e-3);
   for (double angle : {0.0, 30.0 * deg, 60.0 * deg}) {
     for (double vn : {3.0, 7.0}) {
       INFO("angle " << angle / deg << " deg, V_n " << vn);
       const double v = vn / std::cos(angle) * km_s;
-      const double below = st::triple_wall_critical_diameter(triple(), rho_al, v * (1 - 1e-10), angle);
-      const double above = st::triple_wall_critical_diameter(triple(), rho_al, v * (1 + 1e-10), angle);
+      const double below =
+          st::triple_wall_critical_diameter(triple(), rho_al, v * (1 - 1e-10), angle);
+      const double above =
+          st::triple_wall_critical_diameter(triple(), rho_al, v * (1 + 1e-10), angle);
       CHECK(rel(below, above) < 1e-8);
     }
   }
@@ -198,19 +215,24 @@ TEST_CASE("BleModel dispatches to the chosen equation", "[unit][ble]") {
   CHECK(st::ble_name(w) == "whipple");
   CHECK(st::ble_name(s) == "stuffed_whipple");
   CHECK(st::ble_name(t) == "triple_wall");
-  CHECK(st::critical_diameter(w, rho_al, 7 * km_s, 0) == st::whipple_critical_diameter(c93(), rho_al, 7 * km_s, 0));
+  CHECK(st::critical_diameter(w, rho_al, 7 * km_s, 0) ==
+        st::whipple_critical_diameter(c93(), rho_al, 7 * km_s, 0));
   CHECK(st::critical_diameter(s, rho_al, 7 * km_s, 0) ==
         st::stuffed_whipple_critical_diameter(stuffed(), rho_al, 7 * km_s, 0));
-  CHECK(st::critical_diameter(t, rho_al, 7 * km_s, 0) == st::triple_wall_critical_diameter(triple(), rho_al, 7 * km_s, 0));
+  CHECK(st::critical_diameter(t, rho_al, 7 * km_s, 0) ==
+        st::triple_wall_critical_diameter(triple(), rho_al, 7 * km_s, 0));
   CHECK(st::regime(w, 2 * km_s, 0) == st::BleRegime::ballistic);
   CHECK_FALSE(st::ble_source(t).empty());
 }
 
-TEST_CASE("BLE parameters, validity and regime boundaries agree with the equations", "[unit][ble]") {
+TEST_CASE("BLE parameters, validity and regime boundaries agree with the equations",
+          "[unit][ble]") {
   const st::WhippleShield whipple{0.127 * cm, 2713.0, 10.2 * cm, 0.32 * cm, 57 * st::pa_per_ksi};
   const st::StuffedWhippleShield stuffed{8.0, 11.43 * cm, 0.48 * cm, 2851.0, 360e6, 0.6};
-  const st::TripleWallShield triple{0.3 * cm, 2713.0, 10.0 * cm, 0.32 * cm, 2851.0, 57 * st::pa_per_ksi};
-  for (const st::BleModel& model : {st::BleModel(whipple), st::BleModel(stuffed), st::BleModel(triple)}) {
+  const st::TripleWallShield triple{0.3 * cm,  2713.0, 10.0 * cm,
+                                    0.32 * cm, 2851.0, 57 * st::pa_per_ksi};
+  for (const st::BleModel& model :
+       {st::BleModel(whipple), st::BleModel(stuffed), st::BleModel(triple)}) {
     INFO(st::ble_name(model));
     const auto parameters = st::ble_parameters(model);
     CHECK(parameters.size() == (std::holds_alternative<st::WhippleShield>(model) ? 5u : 6u));

@@ -1,24 +1,23 @@
 // The study driver with an in-process evaluator (no processes): curve.csv and study.json,
 // resume from stored results without running a finished case again, non-monotonic reporting,
 // grid mode, a changed case definition, and the test-shot overlay.
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
 #include <sstream>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
-#include "geometry/build_info.hpp"
-#include "geometry/input_error.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
+#include "mock_threshold.hpp"
 #include "studies/executor.hpp"
 #include "studies/overlay.hpp"
 #include "studies/study_driver.hpp"
 #include "studies/study_file.hpp"
-#include "mock_threshold.hpp"
 #include "study_fixture.hpp"
 
 namespace st = sphield::studies;
@@ -63,14 +62,15 @@ TEST_CASE("driver: curve.csv brackets the known threshold at every velocity", "[
   StudyFixture fx;
   for (int n : {1, 3}) {
     INFO("diameters per round " << n);
-    st::StudyDefinition s = st::read_study(fx.write_study("s.toml", mock_study_toml("workers = " + std::to_string(n) + "\n")));
+    st::StudyDefinition s = st::read_study(
+        fx.write_study("s.toml", mock_study_toml("workers = " + std::to_string(n) + "\n")));
     st::FunctionExecutor ex(n, mock);
     const fs::path out = fx.root() / ("out" + std::to_string(n));
     const st::StudyOutcome outcome = run(s, ex, out);
     const auto rows = csv_rows(read_file(out / "curve.csv"));
     REQUIRE(rows.size() == 4);
-    CHECK(rows[0] == std::vector<std::string>{"velocity_m_s", "angle_deg", "critical_diameter_m", "lower_m", "upper_m",
-                                              "runs", "ble_diameter_m"});
+    CHECK(rows[0] == std::vector<std::string>{"velocity_m_s", "angle_deg", "critical_diameter_m",
+                                              "lower_m", "upper_m", "runs", "ble_diameter_m"});
     int total_runs = 0;
     for (std::size_t i = 1; i < rows.size(); ++i) {
       REQUIRE(rows[i].size() == 7);
@@ -105,9 +105,11 @@ TEST_CASE("driver: curve.csv brackets the known threshold at every velocity", "[
   }
 }
 
-TEST_CASE("driver: a resumed study runs only the unfinished cases and ends with the same curve", "[unit][driver]") {
+TEST_CASE("driver: a resumed study runs only the unfinished cases and ends with the same curve",
+          "[unit][driver]") {
   StudyFixture fx;
-  const st::StudyDefinition s = st::read_study(fx.write_study("s.toml", mock_study_toml("workers = 2\n")));
+  const st::StudyDefinition s =
+      st::read_study(fx.write_study("s.toml", mock_study_toml("workers = 2\n")));
   const fs::path out = fx.root() / "out";
   st::FunctionExecutor first(2, mock);
   const st::StudyOutcome full = run(s, first, out);
@@ -124,8 +126,8 @@ TEST_CASE("driver: a resumed study runs only the unfinished cases and ends with 
   const st::StudyOutcome resumed = run(s, second, out);
   CHECK(read_file(out / "curve.csv") == curve);
   const std::set<std::string> rerun(second.evaluated().begin(), second.evaluated().end());
-  CHECK(rerun == removed);                                  // none of the finished ones
-  CHECK(rerun.size() == second.evaluated().size());         // and each once
+  CHECK(rerun == removed);                           // none of the finished ones
+  CHECK(rerun.size() == second.evaluated().size());  // and each once
   CHECK(resumed.kept == static_cast<int>(full.runs.size() - removed.size()));
   CHECK(resumed.ran == static_cast<int>(removed.size()));
 
@@ -141,16 +143,17 @@ TEST_CASE("driver: a directory of another case definition is refused", "[unit][d
   const fs::path out = fx.root() / "out";
   st::FunctionExecutor ex(1, mock);
   (void)run(st::read_study(fx.write_study("s.toml", mock_study_toml())), ex, out);
-  const st::StudyDefinition changed =
-      st::read_study(fx.write_study("s2.toml", mock_study_toml("case_set = [\"case.end_time=\\\"20 us\\\"\"]\n")));
+  const st::StudyDefinition changed = st::read_study(
+      fx.write_study("s2.toml", mock_study_toml("case_set = [\"case.end_time=\\\"20 us\\\"\"]\n")));
   st::FunctionExecutor ex2(1, mock);
-  CHECK_THROWS_AS(run(changed, ex2, out), sphield::geometry::InputError);
+  CHECK_THROWS_AS(run(changed, ex2, out), sphield::core::InputError);
   CHECK(ex2.evaluated().empty());
 }
 
 TEST_CASE("driver: non-monotonic outcomes are reported in study.json", "[unit][driver]") {
   StudyFixture fx;
-  const st::StudyDefinition s = st::read_study(fx.write_study("s.toml", mock_study_toml("workers = 4\n")));
+  const st::StudyDefinition s =
+      st::read_study(fx.write_study("s.toml", mock_study_toml("workers = 4\n")));
   // Holds in a band [1.1, 1.2] d_c above the threshold d_c = 1.6 BLE. With 4 diameters per
   // round: 0.7 .. 1.4 BLE all hold, the widening round 2.8 .. 22.4 BLE all fail, the bisection
   // of [1.4, 2.8] BLE tries 1.4 * 2^(k/5) = 1.005, 1.154, 1.326, 1.523 d_c: 1.154 d_c holds
@@ -171,7 +174,8 @@ TEST_CASE("driver: non-monotonic outcomes are reported in study.json", "[unit][d
     found = true;
     REQUIRE(!p["inversions"].empty());
     const auto& inv = p["inversions"][0];
-    CHECK(inv["perforated_diameter_m"].get<double>() < inv["not_perforated_diameter_m"].get<double>());
+    CHECK(inv["perforated_diameter_m"].get<double>() <
+          inv["not_perforated_diameter_m"].get<double>());
     // The conservative bracket still holds the true threshold.
     const double dc = mock_critical_diameter(p["velocity_m_s"].get<double>(), 0.0);
     CHECK(p["lower_m"].get<double>() < dc);
@@ -183,7 +187,8 @@ TEST_CASE("driver: non-monotonic outcomes are reported in study.json", "[unit][d
 TEST_CASE("driver: grid mode runs every diameter once and brackets from them", "[unit][driver]") {
   StudyFixture fx;
   std::string text = mock_study_toml();
-  text.replace(text.find("mode = \"bisection\""), 18, "mode = \"grid\"\ndiameters = [\"4 mm\", \"6 mm\", \"8 mm\", \"10 mm\", \"12 mm\"]");
+  text.replace(text.find("mode = \"bisection\""), 18,
+               "mode = \"grid\"\ndiameters = [\"4 mm\", \"6 mm\", \"8 mm\", \"10 mm\", \"12 mm\"]");
   text.replace(text.find("[study.bisection]\nrelative_tolerance = 0.05\n"), 44, "");
   const st::StudyDefinition s = st::read_study(fx.write_study("g.toml", text));
   st::FunctionExecutor ex(2, mock);
@@ -208,15 +213,19 @@ TEST_CASE("overlay: close shots are listed with the simulated verdict", "[unit][
   // Two shots at the study's shield (one at 5 km/s above the curve, one at 4 km/s below it),
   // one at another shield.
   const double dc5 = mock_critical_diameter(5000.0, 0.0);
-  const double dc4 = 0.5 * (mock_critical_diameter(3000.0, 0.0) + mock_critical_diameter(5000.0, 0.0));
+  const double dc4 =
+      0.5 * (mock_critical_diameter(3000.0, 0.0) + mock_critical_diameter(5000.0, 0.0));
   std::string csv =
-      "\xEF\xBB\xBFsource,shotID,proj_mat,proj_density,proj_diam,angle,velocity,MLI_type,MLI_AD,MLI_standoff,"
-      "bumper_mat,bumper_thick,bumper_density,stuffing_string,stuffing_AD,standoff,wall_mat,wall_thick,wall_density,"
+      "\xEF\xBB\xBFsource,shotID,proj_mat,proj_density,proj_diam,angle,velocity,MLI_type,MLI_AD,"
+      "MLI_standoff,"
+      "bumper_mat,bumper_thick,bumper_density,stuffing_string,stuffing_AD,standoff,wall_mat,wall_"
+      "thick,wall_density,"
       "wall_yield,result,perforated_class\n"
       "-,-,,g/cm3,cm,deg,km/s,-,g/cm2,cm,-,cm,g/cm3,-,g/cm2,cm,-,cm,g/cm3,ksi,,\n";
   auto row = [&](double d_m, double v_km_s, double bumper_cm, const char* result) {
-    return fmt::format("Test,1,Al,2.8,{},0,{},,,,AA6061-T6,{},2.713,,,10.2,AA2219-T87,0.32,2.851,57,{},0\n", d_m * 100,
-                       v_km_s, bumper_cm, result);
+    return fmt::format(
+        "Test,1,Al,2.8,{},0,{},,,,AA6061-T6,{},2.713,,,10.2,AA2219-T87,0.32,2.851,57,{},0\n",
+        d_m * 100, v_km_s, bumper_cm, result);
   };
   csv += row(1.2 * dc5, 5.0, 0.127, "P");
   csv += row(0.8 * dc4, 4.0, 0.127, "P");  // the test perforated, the curve says it holds
@@ -239,12 +248,14 @@ TEST_CASE("overlay: close shots are listed with the simulated verdict", "[unit][
   CHECK(ov["shots"][1]["agrees"] == false);
 }
 
-TEST_CASE("overlay: the shipped stuffed Whipple database reads, and a bad units row is refused", "[unit][overlay]") {
-  const fs::path db = fs::path(SPHIELD_SOURCE_DIR) / ".." / "shared" / "data" / "stuffed_whipple_tests.csv";
+TEST_CASE("overlay: the shipped stuffed Whipple database reads, and a bad units row is refused",
+          "[unit][overlay]") {
+  const fs::path db =
+      fs::path(SPHIELD_SOURCE_DIR) / ".." / "shared" / "data" / "stuffed_whipple_tests.csv";
   if (fs::exists(db)) {
     std::vector<st::SkippedShot> skipped;
     const auto shots = st::read_test_shots(db, &skipped);
-    CHECK(shots.size() == 166);  // 167 data rows
+    CHECK(shots.size() == 166);    // 167 data rows
     REQUIRE(skipped.size() == 1);  // Schneider_IAC_2004 shot 10039 has no angle
     CHECK(skipped[0].line == 103);
     CHECK(shots[0].diameter_m == Approx(0.009));
@@ -253,14 +264,15 @@ TEST_CASE("overlay: the shipped stuffed Whipple database reads, and a bad units 
     CHECK(shots[0].stuffing_areal_density_kg_m2 == Approx(8.04));
   }
   StudyFixture fx;
-  sphield::studies::testing::write_file(fx.root() / "bad.csv",
-                                        "source,shotID,proj_mat,proj_density,proj_diam,angle,velocity,MLI_AD,bumper_thick,"
-                                        "bumper_density,stuffing_AD,standoff,wall_thick,wall_density,wall_yield,result\n"
-                                        "-,-,,g/cm3,mm,deg,km/s,g/cm2,cm,g/cm3,g/cm2,cm,cm,g/cm3,ksi,\n");
+  sphield::studies::testing::write_file(
+      fx.root() / "bad.csv",
+      "source,shotID,proj_mat,proj_density,proj_diam,angle,velocity,MLI_AD,bumper_thick,"
+      "bumper_density,stuffing_AD,standoff,wall_thick,wall_density,wall_yield,result\n"
+      "-,-,,g/cm3,mm,deg,km/s,g/cm2,cm,g/cm3,g/cm2,cm,cm,g/cm3,ksi,\n");
   try {
     (void)st::read_test_shots(fx.root() / "bad.csv");
     FAIL("no error for a units row in mm");
-  } catch (const sphield::geometry::InputError& e) {
+  } catch (const sphield::core::InputError& e) {
     CHECK(std::string(e.what()).find("proj_diam") != std::string::npos);
     CHECK(std::string(e.what()).find(":2:") != std::string::npos);
   }
@@ -297,7 +309,9 @@ diameters = ["24 mm"]
 )"));
   CHECK_FALSE(s.has_ble);
   CHECK(std::isnan(s.ble_diameter(288.0, 0.0)));
-  st::FunctionExecutor ex(1, [](double, double v, double) { return v > 250 ? st::Verdict::perforated : st::Verdict::not_perforated; });
+  st::FunctionExecutor ex(1, [](double, double v, double) {
+    return v > 250 ? st::Verdict::perforated : st::Verdict::not_perforated;
+  });
   const fs::path out = fx.root() / "out";
   (void)run(s, ex, out);
   CHECK(read_file(out / "curve.csv") ==
@@ -315,12 +329,14 @@ diameters = ["24 mm"]
   try {
     (void)st::read_study(fx2.write_study("b.toml", text));
     FAIL("no error without [study.ble]");
-  } catch (const sphield::geometry::InputError& e) {
+  } catch (const sphield::core::InputError& e) {
     CHECK(std::string(e.what()).find("study.ble") != std::string::npos);
   }
 }
 
-TEST_CASE("driver: study.json records every BLE parameter with its unit, the validity and the build", "[unit][driver]") {
+TEST_CASE(
+    "driver: study.json records every BLE parameter with its unit, the validity and the build",
+    "[unit][driver]") {
   StudyFixture fx;
   SECTION("whipple from the base case") {
     const st::StudyDefinition s = st::read_study(fx.write_study("w.toml", mock_study_toml()));
@@ -329,7 +345,7 @@ TEST_CASE("driver: study.json records every BLE parameter with its unit, the val
     (void)run(s, ex, out);
     const auto j = nlohmann::json::parse(read_file(out / "study.json"));
     CHECK(j["sphield_version"] == SPHIELD_VERSION);
-    CHECK(j["git_revision"] == sphield::geometry::git_revision());
+    CHECK(j["git_revision"] == sphield::core::git_revision());
     const auto& ble = j["ble"];
     CHECK(ble["model"] == "whipple");
     const auto& p = ble["parameters"];
@@ -341,8 +357,8 @@ TEST_CASE("driver: study.json records every BLE parameter with its unit, the val
       CHECK_FALSE(entry["unit"].get<std::string>().empty());
       CHECK_FALSE(entry["description"].get<std::string>().empty());
     }
-    CHECK(names == std::set<std::string>{"projectile_density", "bumper_thickness", "bumper_density", "standoff",
-                                         "rear_wall_thickness", "rear_wall_yield"});
+    CHECK(names == std::set<std::string>{"projectile_density", "bumper_thickness", "bumper_density",
+                                         "standoff", "rear_wall_thickness", "rear_wall_yield"});
     CHECK(p["rear_wall_yield"]["value"].get<double>() == Approx(57 * st::pa_per_ksi));
     CHECK(p["rear_wall_yield"]["unit"] == "Pa");
     CHECK(p["bumper_thickness"]["value"].get<double>() == Approx(1.27e-3));
@@ -365,7 +381,8 @@ TEST_CASE("driver: study.json records every BLE parameter with its unit, the val
     std::string text = mock_study_toml();
     const std::string whipple = "model = \"whipple\"";
     text.replace(text.find(whipple), whipple.size(),
-                 "model = \"stuffed_whipple\"\nk_h = 0.45\nstandoff = \"120 mm\"\nareal_density = \"1.5 g/cm^2\"");
+                 "model = \"stuffed_whipple\"\nk_h = 0.45\nstandoff = \"120 mm\"\nareal_density = "
+                 "\"1.5 g/cm^2\"");
     const st::StudyDefinition s = st::read_study(fx.write_study("sw.toml", text));
     st::FunctionExecutor ex(1, mock);
     const fs::path out = fx.root() / "out-sw";
@@ -389,7 +406,8 @@ TEST_CASE("driver: study.json records every BLE parameter with its unit, the val
     REQUIRE(j["points"].size() == 3);
     for (const auto& point : j["points"]) {
       const double ble_d = point["ble_diameter_m"];
-      CHECK(st::critical_diameter(rebuilt, rho_p, point["velocity_m_s"], point["angle_deg"].get<double>() * deg) ==
+      CHECK(st::critical_diameter(rebuilt, rho_p, point["velocity_m_s"],
+                                  point["angle_deg"].get<double>() * deg) ==
             Approx(ble_d).epsilon(1e-12));
     }
     const auto& v = j["ble"]["validity"];
@@ -407,9 +425,10 @@ TEST_CASE("driver: a directory of another study's velocities is refused", "[unit
   st::FunctionExecutor ex(1, mock);
   (void)run(st::read_study(file), ex, out);
   const std::string curve = read_file(out / "curve.csv");
-  for (const std::string change : {"study.velocities=[\"4 km/s\"]",
-                                   "study.velocities=[\"3 km/s\", \"5 km/s\", \"7 km/s\", \"9 km/s\"]",
-                                   "study.velocities={from=\"3 km/s\", to=\"7 km/s\", count=2}"}) {
+  for (const std::string change :
+       {"study.velocities=[\"4 km/s\"]",
+        "study.velocities=[\"3 km/s\", \"5 km/s\", \"7 km/s\", \"9 km/s\"]",
+        "study.velocities={from=\"3 km/s\", to=\"7 km/s\", count=2}"}) {
     INFO(change);
     // The same base case, so the case definition alone let it through and replaced the curve.
     const st::StudyDefinition other = st::read_study(file, {change});

@@ -1,43 +1,45 @@
 // Study files: the schema of studies/study_file.hpp, strict keys, units, overrides, the BLE
 // parameters taken from the base case, and the case identifiers and overrides of each run.
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-#include <toml++/toml.h>
-
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
 #include "studies/case_runner.hpp"
 #include "studies/study_file.hpp"
 #include "study_fixture.hpp"
 
 namespace st = sphield::studies;
-using sphield::studies::testing::StudyFixture;
 using sphield::studies::testing::mock_study_toml;
+using sphield::studies::testing::StudyFixture;
 
 namespace {
 constexpr double deg = std::numbers::pi / 180.0;
 
-std::string error_of(const std::filesystem::path& file, const std::vector<std::string>& overrides = {}) {
+std::string error_of(const std::filesystem::path& file,
+                     const std::vector<std::string>& overrides = {}) {
   try {
     (void)st::read_study(file, overrides);
-  } catch (const sphield::geometry::InputError& e) {
+  } catch (const sphield::core::InputError& e) {
     return e.what();
   }
   return "";
 }
 }  // namespace
 
-TEST_CASE("a study file is read into SI with the BLE shield taken from the base case", "[unit][study_file]") {
+TEST_CASE("a study file is read into SI with the BLE shield taken from the base case",
+          "[unit][study_file]") {
   StudyFixture fx;
-  const auto file = fx.write_study("s.toml", mock_study_toml("workers = 3\nangles = [\"0 deg\"]\n"));
+  const auto file =
+      fx.write_study("s.toml", mock_study_toml("workers = 3\nangles = [\"0 deg\"]\n"));
   const st::StudyDefinition s = st::read_study(file);
   CHECK(s.name == "mock");
   CHECK(s.mode == st::StudyMode::bisection);
@@ -63,7 +65,8 @@ TEST_CASE("a study file is read into SI with the BLE shield taken from the base 
   CHECK(s.shield.intermediate_areal_density_kg_m2 == 0.0);
 }
 
-TEST_CASE("study velocities as a range, grid diameters, the particles-across rule", "[unit][study_file]") {
+TEST_CASE("study velocities as a range, grid diameters, the particles-across rule",
+          "[unit][study_file]") {
   StudyFixture fx;
   const auto file = fx.write_study("g.toml", R"([study]
 name = "grid"
@@ -83,7 +86,8 @@ rear_wall_yield = "57 ksi"
 )");
   const st::StudyDefinition s = st::read_study(file);
   REQUIRE(s.velocities_m_s.size() == 6);
-  for (int i = 0; i < 6; ++i) CHECK(s.velocities_m_s[static_cast<std::size_t>(i)] == Approx(2000.0 + 1000.0 * i));
+  for (int i = 0; i < 6; ++i)
+    CHECK(s.velocities_m_s[static_cast<std::size_t>(i)] == Approx(2000.0 + 1000.0 * i));
   CHECK(s.mode == st::StudyMode::grid);
   CHECK(s.diameters_m == std::vector<double>{2e-3, 3.12346e-3});  // rounded to 6 digits
   CHECK(s.search.min_diameter_m == 0.0);
@@ -100,7 +104,8 @@ rear_wall_yield = "57 ksi"
 TEST_CASE("study --set overrides are applied and checked like the file", "[unit][study_file]") {
   StudyFixture fx;
   const auto file = fx.write_study("s.toml", mock_study_toml());
-  const st::StudyDefinition s = st::read_study(file, {"study.bisection.relative_tolerance=0.02", "study.workers=2"});
+  const st::StudyDefinition s =
+      st::read_study(file, {"study.bisection.relative_tolerance=0.02", "study.workers=2"});
   CHECK(s.search.relative_tolerance == 0.02);
   CHECK(s.search.diameters_per_round == 2);
   // An optional section the file leaves out is created for the override.
@@ -111,10 +116,11 @@ TEST_CASE("study --set overrides are applied and checked like the file", "[unit]
   CHECK(e.find("--set") != std::string::npos);
 }
 
-TEST_CASE("study files reject unknown keys, bad units and impossible shields with one line", "[unit][study_file]") {
+TEST_CASE("study files reject unknown keys, bad units and impossible shields with one line",
+          "[unit][study_file]") {
   StudyFixture fx;
   SECTION("unknown key, with file and line") {
-    const auto file = fx.write_study("u.toml", mock_study_toml("", "[study.overlay]\n") );
+    const auto file = fx.write_study("u.toml", mock_study_toml("", "[study.overlay]\n"));
     std::string text = sphield::studies::testing::read_file(file);
     text.replace(text.find("relative_tolerance"), 18, "relative_tolerence");
     sphield::studies::testing::write_file(file, text);
@@ -132,7 +138,8 @@ TEST_CASE("study files reject unknown keys, bad units and impossible shields wit
     CHECK(e.find("element 2") != std::string::npos);
   }
   SECTION("diameters in a bisection study") {
-    const std::string e = error_of(fx.write_study("d.toml", mock_study_toml("diameters = [\"1 mm\"]\n")));
+    const std::string e =
+        error_of(fx.write_study("d.toml", mock_study_toml("diameters = [\"1 mm\"]\n")));
     CHECK(e.find("study.diameters") != std::string::npos);
   }
   SECTION("a missing base case names study.case") {
@@ -143,7 +150,8 @@ TEST_CASE("study files reject unknown keys, bad units and impossible shields wit
   }
   SECTION("whipple on a three-layer case") {
     std::string c = sphield::studies::testing::mock_case_toml;
-    c += "\n[[layer]]\nname = \"wall2\"\nmaterial = \"MockAl2219\"\nthickness = \"1 mm\"\ngap = \"10 mm\"\nwidth = \"80 mm\"\n";
+    c += "\n[[layer]]\nname = \"wall2\"\nmaterial = \"MockAl2219\"\nthickness = \"1 mm\"\ngap = "
+         "\"10 mm\"\nwidth = \"80 mm\"\n";
     sphield::studies::testing::write_file(fx.root() / "cases" / "three.toml", c);
     std::string text = mock_study_toml();
     text.replace(text.find("cases/mock-whipple.toml"), 23, "cases/three.toml");
@@ -165,7 +173,8 @@ TEST_CASE("study files reject unknown keys, bad units and impossible shields wit
   }
 }
 
-TEST_CASE("stuffed Whipple parameters: areal density of the front layers, or given", "[unit][study_file]") {
+TEST_CASE("stuffed Whipple parameters: areal density of the front layers, or given",
+          "[unit][study_file]") {
   StudyFixture fx;
   std::string text = mock_study_toml();
   text.replace(text.find("model = \"whipple\""), 17, "model = \"stuffed_whipple\"\nk_h = 0.45\n");
@@ -189,8 +198,10 @@ TEST_CASE("case identifiers and projectile overrides are exact and stable", "[un
 
 TEST_CASE("timing rule transit sets each case's end time from its velocity", "[unit][study_file]") {
   StudyFixture fx;
-  const st::StudyDefinition s = st::read_study(
-      fx.write_study("t.toml", mock_study_toml("", "\n[study.timing]\nrule = \"transit\"\ntransit_factor = 1.2\nafter_arrival = \"10 us\"\n")));
+  const st::StudyDefinition s = st::read_study(fx.write_study(
+      "t.toml", mock_study_toml("",
+                                "\n[study.timing]\nrule = \"transit\"\ntransit_factor = "
+                                "1.2\nafter_arrival = \"10 us\"\n")));
   // Path: 0.5 mm standoff + 1.27 mm bumper + 102 mm gap + 3.2 mm wall = 106.97 mm.
   CHECK(s.transit_length_m == Approx(0.10697));
   CHECK(s.end_time_s(5000.0, 0.0) == Approx(1.2 * 0.10697 / 5000.0 + 10e-6));
@@ -199,13 +210,16 @@ TEST_CASE("timing rule transit sets each case's end time from its velocity", "[u
   CHECK(s.case_definition().find("timing = transit") != std::string::npos);
 }
 
-TEST_CASE("the shipped example studies read against the shipped cases and materials", "[unit][study_file]") {
-  const std::filesystem::path examples = std::filesystem::path(SPHIELD_SOURCE_DIR) / "studies" / "examples";
+TEST_CASE("the shipped example studies read against the shipped cases and materials",
+          "[unit][study_file]") {
+  const std::filesystem::path examples =
+      std::filesystem::path(SPHIELD_SOURCE_DIR) / "studies" / "examples";
   const st::StudyDefinition c93 = st::read_study(examples / "whipple-c93.toml");
   CHECK(c93.mode == st::StudyMode::bisection);
-  CHECK(c93.base_case.dimension == sphield::geometry::Dimension::axisymmetric);
+  CHECK(c93.base_case.dimension == sphield::core::Dimension::axisymmetric);
   int in_range = 0;
-  for (double v : c93.velocities_m_s) in_range += (v >= 2000.0 - 1e-9 && v <= 7000.0 + 1e-9) ? 1 : 0;
+  for (double v : c93.velocities_m_s)
+    in_range += (v >= 2000.0 - 1e-9 && v <= 7000.0 + 1e-9) ? 1 : 0;
   CHECK(in_range >= 5);
   REQUIRE(std::holds_alternative<st::WhippleShield>(c93.ble));
   // The case's materials give densities close to REFERENCE.md's (2.713 bumper, 2.8 projectile):
@@ -225,7 +239,8 @@ TEST_CASE("every shipped TOML file under studies/ loads", "[unit][study_file]") 
   const fs::path root = fs::path(SPHIELD_SOURCE_DIR) / "studies";
   std::vector<fs::path> files;
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".toml") files.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".toml")
+      files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   int studies = 0;
@@ -239,7 +254,7 @@ TEST_CASE("every shipped TOML file under studies/ loads", "[unit][study_file]") 
       CHECK(error_of(file) == "");  // on failure, shows the reader's one-line reason
     } else {
       CHECK(root_table.contains("case"));  // neither a study nor a case: unknown
-      CHECK_NOTHROW((void)sphield::geometry::read_case(file));
+      CHECK_NOTHROW((void)sphield::core::read_case(file));
     }
   }
   CHECK(studies >= 3);  // examples/whipple-c93, examples/whipple-c93-demo, calibration/spall-6061

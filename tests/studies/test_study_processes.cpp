@@ -1,26 +1,24 @@
 // sphield-study as a process, with the mock toolchain (tests/studies/mock_toolchain.cpp) in
 // place of sphield-layout/-solve/-post: kill -9 mid-run and resume, mpirun against local
 // workers, and the command-line contract (--version, --help, bad input, --dry-run).
-#include <catch2/catch.hpp>
-
-#include <algorithm>
-#include <chrono>
-#include <csignal>
-#include <cstdlib>
-#include <filesystem>
-#include <map>
-#include <set>
-#include <sstream>
-#include <string>
-#include <thread>
-#include <vector>
-
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "study_fixture.hpp"
 
@@ -45,7 +43,8 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
@@ -82,7 +81,8 @@ std::set<std::string> unfinished_cases(const fs::path& out) {
   std::set<std::string> ids;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(out / "cases", ec)) {
-    if (fs::exists(e.path() / "attempts") && !fs::exists(e.path() / "result.json")) ids.insert(e.path().filename().string());
+    if (fs::exists(e.path() / "attempts") && !fs::exists(e.path() / "result.json"))
+      ids.insert(e.path().filename().string());
   }
   return ids;
 }
@@ -112,7 +112,8 @@ struct MockEnvironment {
 
 }  // namespace
 
-TEST_CASE("a study killed with SIGKILL resumes: finished cases kept, none run twice, same curve", "[verification][processes]") {
+TEST_CASE("a study killed with SIGKILL resumes: finished cases kept, none run twice, same curve",
+          "[verification][processes]") {
   REQUIRE(fs::exists(study_exe));
   REQUIRE(fs::exists(mock_exe));
   StudyFixture fx;
@@ -178,7 +179,8 @@ TEST_CASE("a study killed with SIGKILL resumes: finished cases kept, none run tw
   }
 }
 
-TEST_CASE("mpirun -n 2 gives the same curve as two local workers", "[verification][processes][mpi]") {
+TEST_CASE("mpirun -n 2 gives the same curve as two local workers",
+          "[verification][processes][mpi]") {
   const std::string mpiexec = SPHIELD_MPIEXEC;
   REQUIRE(!mpiexec.empty());
   REQUIRE(fs::exists(study_exe));
@@ -190,7 +192,8 @@ TEST_CASE("mpirun -n 2 gives the same curve as two local workers", "[verificatio
 
   const fs::path distributed = fx.root() / "mpi";
   std::string log;
-  const int code = run({mpiexec, "-n", "2", "--oversubscribe", "--allow-run-as-root", study_exe, study, "-o", distributed},
+  const int code = run({mpiexec, "-n", "2", "--oversubscribe", "--allow-run-as-root", study_exe,
+                        study, "-o", distributed},
                        fx.root() / "mpi.out", &log);
   INFO(log);
   REQUIRE(code == 0);
@@ -198,11 +201,13 @@ TEST_CASE("mpirun -n 2 gives the same curve as two local workers", "[verificatio
   const auto j = nlohmann::json::parse(read_file(distributed / "study.json"));
   CHECK(j["executor"].get<std::string>().find("2 MPI ranks") != std::string::npos);
   std::set<std::string> hosts;
-  for (const auto& r : j["runs"]) hosts.insert(r["host"].get<std::string>().substr(r["host"].get<std::string>().rfind(' ') + 1));
+  for (const auto& r : j["runs"])
+    hosts.insert(r["host"].get<std::string>().substr(r["host"].get<std::string>().rfind(' ') + 1));
   CHECK(hosts == std::set<std::string>{"0", "1"});  // both ranks ran cases
 }
 
-TEST_CASE("sphield-study command line: --version, --help, bad input, --dry-run", "[verification][processes]") {
+TEST_CASE("sphield-study command line: --version, --help, bad input, --dry-run",
+          "[verification][processes]") {
   REQUIRE(fs::exists(study_exe));
   StudyFixture fx;
   MockEnvironment env(fx);
@@ -223,21 +228,24 @@ TEST_CASE("sphield-study command line: --version, --help, bad input, --dry-run",
   CHECK(!fs::exists(fx.root() / "bad"));
 
   const fs::path good = fx.write_study("good.toml", mock_study_toml("workers = 2\n"));
-  CHECK(run({study_exe, good, "-o", fx.root() / "dry", "--dry-run", "--set", "study.bisection.relative_tolerance=0.1"},
+  CHECK(run({study_exe, good, "-o", fx.root() / "dry", "--dry-run", "--set",
+             "study.bisection.relative_tolerance=0.1"},
             fx.root() / "d.out", &out) == 0);
   CHECK(out.find("v3000_a0_d") != std::string::npos);
   CHECK(out.find("--threads") != std::string::npos);
   CHECK(!fs::exists(fx.root() / "dry"));
 }
 
-TEST_CASE("a run whose debris had not reached the rear wall is continued from its checkpoint", "[verification][processes]") {
+TEST_CASE("a run whose debris had not reached the rear wall is continued from its checkpoint",
+          "[verification][processes]") {
   StudyFixture fx;
   MockEnvironment env(fx);
   setenv("SPHIELD_MOCK_SLOW_DEBRIS", "1", 1);
   const auto study = fx.write_study("study.toml", mock_study_toml("workers = 2\n"));
   const auto out = fx.root() / "out";
   std::string output;
-  const int code = run({study_exe, study.string(), "-o", out.string()}, fx.root() / "study.log", &output);
+  const int code =
+      run({study_exe, study.string(), "-o", out.string()}, fx.root() / "study.log", &output);
   unsetenv("SPHIELD_MOCK_SLOW_DEBRIS");
   INFO(output);
   REQUIRE(code == 0);

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "geometry/case.hpp"
-#include "geometry/input_error.hpp"
+#include "core/case.hpp"
+#include "core/input_error.hpp"
 #include "studies/ble.hpp"
 #include "studies/executor.hpp"
 #include "studies/validation.hpp"
@@ -26,7 +26,8 @@ using sphield::studies::testing::write_file;
 namespace {
 
 const char* header =
-    "source,shotID,proj_mat,proj_density,proj_diam,angle,velocity,bumper_mat,bumper_density,bumper_thick,"
+    "source,shotID,proj_mat,proj_density,proj_diam,angle,velocity,bumper_mat,bumper_density,bumper_"
+    "thick,"
     "standoff,wall_mat,wall_density,wall_yield,wall_thick,result,perforated_class\n"
     "-,-,-,g/cm3,cm,deg,km/s,-,g/cm3,cm,cm,-,g/cm3,ksi,cm,-,-\n";
 
@@ -42,7 +43,8 @@ const char* rows =
     "SeriesC,1,AA2017-T4,2.8,0.50,0,6.5,AA6061-T6,2.713,0.127,10.2,AA2219-T87,2.84,57,0.32,,\n";
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sphield-validation-" + name + "-" + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("sphield-validation-" + name + "-" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -56,10 +58,12 @@ fs::path write_database(const fs::path& dir, const std::string& body) {
 
 }  // namespace
 
-TEST_CASE("the test database: columns by name, units checked, P / NP, empty rows listed", "[unit][validation]") {
+TEST_CASE("the test database: columns by name, units checked, P / NP, empty rows listed",
+          "[unit][validation]") {
   const fs::path dir = temp_dir("reader");
   std::vector<st::SkippedShot> skipped;
-  const auto shots = st::read_whipple_shots(write_database(dir, std::string(header) + rows), &skipped);
+  const auto shots =
+      st::read_whipple_shots(write_database(dir, std::string(header) + rows), &skipped);
   REQUIRE(shots.size() == 5);
   REQUIRE(skipped.size() == 1);
   CHECK(skipped[0].line == 8);
@@ -82,25 +86,31 @@ TEST_CASE("the test database: columns by name, units checked, P / NP, empty rows
   // missing column: one-line InputErrors naming file, line and column.
   std::string wrong_units = header;
   wrong_units.replace(wrong_units.find("g/cm3,cm,deg"), 12, "g/cm3,mm,deg");
-  CHECK_THROWS_WITH(st::read_whipple_shots(write_database(dir, wrong_units + rows)),
-                    Catch::Contains("tests.csv:2") && Catch::Contains("proj_diam") && Catch::Contains("'cm'"));
-  CHECK_THROWS_WITH(st::read_whipple_shots(write_database(
-                        dir, std::string(header) +
-                                 "S,1,AA2017-T4,2.8,0.2,0,3,AA6061-T6,2.7,0.1,10,AA2219-T87,2.8,57,0.3,maybe,0\n")),
-                    Catch::Contains("tests.csv:3") && Catch::Contains("maybe") && Catch::Contains("P (perforated)"));
-  CHECK_THROWS_WITH(st::read_whipple_shots(write_database(
-                        dir, std::string(header) +
-                                 "S,1,AA2017-T4,2.8,-0.2,0,3,AA6061-T6,2.7,0.1,10,AA2219-T87,2.8,57,0.3,P,1\n")),
-                    Catch::Contains("proj_diam") && Catch::Contains("must be > 0"));
+  CHECK_THROWS_WITH(
+      st::read_whipple_shots(write_database(dir, wrong_units + rows)),
+      Catch::Contains("tests.csv:2") && Catch::Contains("proj_diam") && Catch::Contains("'cm'"));
+  CHECK_THROWS_WITH(
+      st::read_whipple_shots(write_database(
+          dir,
+          std::string(header) +
+              "S,1,AA2017-T4,2.8,0.2,0,3,AA6061-T6,2.7,0.1,10,AA2219-T87,2.8,57,0.3,maybe,0\n")),
+      Catch::Contains("tests.csv:3") && Catch::Contains("maybe") &&
+          Catch::Contains("P (perforated)"));
+  CHECK_THROWS_WITH(
+      st::read_whipple_shots(write_database(
+          dir, std::string(header) +
+                   "S,1,AA2017-T4,2.8,-0.2,0,3,AA6061-T6,2.7,0.1,10,AA2219-T87,2.8,57,0.3,P,1\n")),
+      Catch::Contains("proj_diam") && Catch::Contains("must be > 0"));
   std::string no_standoff = std::string(header) + rows;
   no_standoff.replace(no_standoff.find("standoff"), 8, "gap");
   CHECK_THROWS_WITH(st::read_whipple_shots(write_database(dir, no_standoff)),
                     Catch::Contains("standoff") && Catch::Contains("missing column"));
-  CHECK_THROWS_AS(st::read_whipple_shots(dir / "absent.csv"), sphield::geometry::InputError);
+  CHECK_THROWS_AS(st::read_whipple_shots(dir / "absent.csv"), sphield::core::InputError);
   fs::remove_all(dir);
 }
 
-TEST_CASE("alloys map to the library; surrogates are named; shots on other alloys are skipped", "[unit][validation]") {
+TEST_CASE("alloys map to the library; surrogates are named; shots on other alloys are skipped",
+          "[unit][validation]") {
   CHECK(st::library_alloy("AA2017-T4")->material == "Al2017-T4");
   CHECK(st::library_alloy("AA2017-T4")->surrogate.empty());
   CHECK(st::library_alloy("AA2219-T851")->material == "Al2219-T87");
@@ -124,7 +134,8 @@ TEST_CASE("alloys map to the library; surrogates are named; shots on other alloy
   fs::remove_all(dir);
 }
 
-TEST_CASE("the filters: velocity, incidence, standoff, series, near the BLE limit, first N", "[unit][validation]") {
+TEST_CASE("the filters: velocity, incidence, standoff, series, near the BLE limit, first N",
+          "[unit][validation]") {
   const fs::path dir = temp_dir("filters");
   const auto shots = st::read_whipple_shots(write_database(dir, std::string(header) + rows));
   auto ids = [&](const st::ValidationFilters& f) {
@@ -172,13 +183,14 @@ TEST_CASE("a shot's case file reads back as the shot", "[unit][validation]") {
   REQUIRE(materials != nullptr);
   for (const auto& p : plan) {
     INFO(p.id);
-    const auto c = sphield::geometry::read_case_text(p.case_toml, dir / (p.id + ".toml"), {}, materials);
+    const auto c =
+        sphield::core::read_case_text(p.case_toml, dir / (p.id + ".toml"), {}, materials);
     CHECK(c.projectile.diameter_m == Approx(p.shot.diameter_m).epsilon(1e-9));
     CHECK(c.projectile.velocity_m_s == Approx(p.shot.velocity_m_s).epsilon(1e-9));
     CHECK(c.projectile.angle_rad == Approx(p.shot.angle_rad).epsilon(1e-9));
     CHECK(c.projectile.material == p.projectile_material);
-    CHECK(c.dimension == (p.shot.angle_rad == 0 ? sphield::geometry::Dimension::axisymmetric
-                                                 : sphield::geometry::Dimension::three_d));
+    CHECK(c.dimension == (p.shot.angle_rad == 0 ? sphield::core::Dimension::axisymmetric
+                                                : sphield::core::Dimension::three_d));
     REQUIRE(c.layers.size() == 2);
     CHECK(c.layers[0].thickness_m == Approx(p.shot.bumper_thickness_m).epsilon(1e-9));
     CHECK(c.layers[1].thickness_m == Approx(p.shot.wall_thickness_m).epsilon(1e-9));
@@ -186,15 +198,20 @@ TEST_CASE("a shot's case file reads back as the shot", "[unit][validation]") {
     CHECK(c.layers[1].front_m == Approx(p.rear_wall_front_m).epsilon(1e-9));
     CHECK(c.spacing_m == Approx(p.shot.bumper_thickness_m / 5).epsilon(1e-9));
     // End time: 1.3 x (standoff + plates + gap) / (v cos θ) + 10 us.
-    const double path = c.spacing_m + p.shot.bumper_thickness_m + p.shot.standoff_m + p.shot.wall_thickness_m;
-    CHECK(c.end_time_s == Approx(1.3 * path / (p.shot.velocity_m_s * std::cos(p.shot.angle_rad)) + 10e-6).epsilon(1e-8));
+    const double path =
+        c.spacing_m + p.shot.bumper_thickness_m + p.shot.standoff_m + p.shot.wall_thickness_m;
+    CHECK(c.end_time_s ==
+          Approx(1.3 * path / (p.shot.velocity_m_s * std::cos(p.shot.angle_rad)) + 10e-6)
+              .epsilon(1e-8));
     // The rear wall spans the 45-degree cone over the standoff.
     CHECK(c.layers[1].width_m >= 2 * p.shot.standoff_m);
   }
   fs::remove_all(dir);
 }
 
-TEST_CASE("run_validation: confusion matrices of simulation and BLE, resume, another setting refused", "[unit][validation]") {
+TEST_CASE(
+    "run_validation: confusion matrices of simulation and BLE, resume, another setting refused",
+    "[unit][validation]") {
   const fs::path dir = temp_dir("run");
   const auto shots = st::read_whipple_shots(write_database(dir, std::string(header) + rows));
   st::ValidationSettings settings;
@@ -236,7 +253,9 @@ TEST_CASE("run_validation: confusion matrices of simulation and BLE, resume, ano
   CHECK(fs::exists(dir / "VAL" / "shots" / "SeriesA_1.toml"));
   const std::string csv = read_file(dir / "VAL" / "validation.csv");
   CHECK(csv.starts_with(st::validation_csv_header() + "\n"));
-  CHECK(csv.find("SeriesA_2,SeriesA,4,3000,0,0.0035,perforated,perforated,perforation,perforated") != std::string::npos);
+  CHECK(
+      csv.find("SeriesA_2,SeriesA,4,3000,0,0.0035,perforated,perforated,perforation,perforated") !=
+      std::string::npos);
 
   // Resumed: every result kept, nothing run again.
   st::FunctionExecutor again(2, [](double, double, double) { return st::Verdict::perforated; });
@@ -254,23 +273,25 @@ TEST_CASE("run_validation: confusion matrices of simulation and BLE, resume, ano
   st::ValidationSettings finer = settings;
   finer.bumper_particles = 8;
   st::FunctionExecutor none(1, [](double, double, double) { return st::Verdict::perforated; });
-  CHECK_THROWS_WITH(st::run_validation(st::plan_validation(shots, filters, finer, nullptr), {}, finer, filters, none,
-                                       options),
-                    Catch::Contains("validation-definition.txt") && Catch::Contains("new output directory"));
+  CHECK_THROWS_WITH(
+      st::run_validation(st::plan_validation(shots, filters, finer, nullptr), {}, finer, filters,
+                         none, options),
+      Catch::Contains("validation-definition.txt") && Catch::Contains("new output directory"));
   CHECK(none.evaluated().empty());
   fs::remove_all(dir);
 }
 
-TEST_CASE("sphield-validate runs three tiny real shots end to end and resumes", "[verification][validation][processes]") {
+TEST_CASE("sphield-validate runs three tiny real shots end to end and resumes",
+          "[verification][validation][processes]") {
   const fs::path bin = fs::path(SPHIELD_BINARY_DIR) / "bin";
-  const fs::path csv = fs::path(SPHIELD_SOURCE_DIR) / "tests" / "studies" / "data" / "whipple_three_shots.csv";
+  const fs::path csv =
+      fs::path(SPHIELD_SOURCE_DIR) / "tests" / "studies" / "data" / "whipple_three_shots.csv";
   const fs::path dir = temp_dir("e2e");
   // Two particles through the bumper: seconds per shot, not a converged answer (the counts are
   // what is checked here, not the verdicts).
-  const std::string command = (bin / "sphield-validate").string() + " " + csv.string() + " -o " +
-                              (dir / "VAL").string() +
-                              " --bumper-particles 2 --after-arrival '3 us' --workers 2 2> " +
-                              (dir / "log.txt").string();
+  const std::string command =
+      (bin / "sphield-validate").string() + " " + csv.string() + " -o " + (dir / "VAL").string() +
+      " --bumper-particles 2 --after-arrival '3 us' --workers 2 2> " + (dir / "log.txt").string();
   const int rc = std::system(command.c_str());
   INFO(read_file(dir / "log.txt"));
   REQUIRE(WIFEXITED(rc));
@@ -284,7 +305,8 @@ TEST_CASE("sphield-validate runs three tiny real shots end to end and resumes", 
   CHECK(j["ble"]["confusion"]["shots"] == 3);
   for (const auto& shot : j["shots"]) {
     INFO(shot.dump());
-    CHECK((shot["simulated_verdict"] == "perforated" || shot["simulated_verdict"] == "not_perforated"));
+    CHECK((shot["simulated_verdict"] == "perforated" ||
+           shot["simulated_verdict"] == "not_perforated"));
     CHECK(fs::exists(dir / "VAL" / shot["directory"].get<std::string>() / "run" / "post.json"));
   }
   // The same command again: nothing rerun.

@@ -1,12 +1,12 @@
 #include "calibration.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Dense>
-#include <fmt/format.h>
 
 namespace sphield::tools {
 
@@ -37,7 +37,8 @@ struct Trial {
   Vec6 stress;
 };
 
-Trial trial_step(const CompositeDamageModel& m, const MaterialPoint& start, const Vec6& deps, double dt, double e1) {
+Trial trial_step(const CompositeDamageModel& m, const MaterialPoint& start, const Vec6& deps,
+                 double dt, double e1) {
   Trial t{start, Vec6::Zero()};
   StepInput in;
   in.dt = dt;
@@ -75,7 +76,9 @@ UniaxialResult run_uniaxial(const CompositeDamageModel& model, const UniaxialTes
     for (int it = 0; it < 20; ++it) {
       Vec6 res = t.stress;
       res(k) = 0;
-      if (t.mp.failed || res.norm() <= 1e-10 * (std::abs(t.stress(k)) + C0(k, k) * test.strain_step)) break;
+      if (t.mp.failed ||
+          res.norm() <= 1e-10 * (std::abs(t.stress(k)) + C0(k, k) * test.strain_step))
+        break;
       Eigen::Matrix<double, 5, 5> Jf;
       Eigen::Matrix<double, 5, 1> rf;
       int ii = 0;
@@ -111,7 +114,8 @@ UniaxialResult run_uniaxial(const CompositeDamageModel& model, const UniaxialTes
     {
       // Local = laminate axes at zero angle: the stress components are already local.
       const Vec6 omega = solver::damage_vector(mp);
-      const double p_eos = model.params().eos.evaluate(mp.density, mp.specific_internal_energy).pressure;
+      const double p_eos =
+          model.params().eos.evaluate(mp.density, mp.specific_internal_energy).pressure;
       const Vec6 eff = model.effective_stress(t.stress, omega, p_eos);
       const double kept = k < 3 ? omega(k) * std::max(p_eos, 0.0) : 0.0;
       last_eq14 = std::abs(t.stress(k) - ((1.0 - omega(k)) * eff(k) - kept));
@@ -150,13 +154,16 @@ std::vector<Mode> laminate_modes(const CompositeDamageParams& p) {
     const double e = modulus(a);
     const std::string axis = std::to_string(a + 1);
     if (ud) {
-      const double xt = a == 0 ? s.tensile_1 : s.tensile_2, xc = a == 0 ? s.compressive_1 : s.compressive_2;
+      const double xt = a == 0 ? s.tensile_1 : s.tensile_2,
+                   xc = a == 0 ? s.compressive_1 : s.compressive_2;
       modes.push_back({axis + "t", a, 1, e, xt, a == 0 ? "Xt" : "Yt"});
       modes.push_back({axis + "c", a, -1, e, xc, a == 0 ? "Xc" : "Yc"});
     } else {
       // Fibre failure of the plies along the load: laminate strain = ply fibre strain X/E1.
-      modes.push_back({axis + "t", a, 1, e, s.tensile_1 * e / e1, "Xt E_L/E1 (fibre-failure strain)"});
-      modes.push_back({axis + "c", a, -1, e, s.compressive_1 * e / e1, "Xc E_L/E1 (fibre-failure strain)"});
+      modes.push_back(
+          {axis + "t", a, 1, e, s.tensile_1 * e / e1, "Xt E_L/E1 (fibre-failure strain)"});
+      modes.push_back(
+          {axis + "c", a, -1, e, s.compressive_1 * e / e1, "Xc E_L/E1 (fibre-failure strain)"});
     }
   }
   modes.push_back({"3t", 2, 1, modulus(2), s.tensile_3, "Zt"});
@@ -218,8 +225,8 @@ UniaxialTest reference_test(const Mode& m, const CalibrationOptions& opt, bool s
   return t;
 }
 
-UniaxialResult run_mode(const CompositeDamageParams& base, const Mode& m, const ModeParams& mp, double dstar,
-                        const CalibrationOptions& opt, bool stop_at_peak) {
+UniaxialResult run_mode(const CompositeDamageParams& base, const Mode& m, const ModeParams& mp,
+                        double dstar, const CalibrationOptions& opt, bool stop_at_peak) {
   CompositeDamageParams p = base;
   set_mode(p, m, mp);
   p.critical_dissipation = dstar;
@@ -228,8 +235,8 @@ UniaxialResult run_mode(const CompositeDamageParams& base, const Mode& m, const 
 
 /// Fits threshold and rate (targets 1, 2) and, for a mode that owns its Onsager entry, A_kk
 /// (target 3), with D*^C given.
-ModeParams fit_mode(const CompositeDamageParams& base, const Mode& m, ModeParams mp, bool owns_onsager, double dstar,
-                    const CalibrationOptions& opt) {
+ModeParams fit_mode(const CompositeDamageParams& base, const Mode& m, ModeParams mp,
+                    bool owns_onsager, double dstar, const CalibrationOptions& opt) {
   for (int outer = 0; outer < 12; ++outer) {
     // (2): omega at the peak falls monotonically with B (lambda = B sigma_t^2 / (E eps_dot)).
     double lo = std::log(mp.rate) - std::log(30.0), hi = std::log(mp.rate) + std::log(30.0);
@@ -243,8 +250,10 @@ ModeParams fit_mode(const CompositeDamageParams& base, const Mode& m, ModeParams
     while (damage_at_peak(hi) > opt.peak_damage) hi += std::log(30.0);
     for (int it = 0; it < 40 && hi - lo > 1e-7; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if (damage_at_peak(mid) > opt.peak_damage) lo = mid;
-      else hi = mid;
+      if (damage_at_peak(mid) > opt.peak_damage)
+        lo = mid;
+      else
+        hi = mid;
     }
     const double rate = std::exp(0.5 * (lo + hi));
     mp.onsager *= mp.rate / rate;
@@ -262,7 +271,15 @@ ModeParams fit_mode(const CompositeDamageParams& base, const Mode& m, ModeParams
       ModeParams q = mp;
       q.onsager = a_probe;
       const auto full = run_mode(base, m, q, kHuge, opt, false);
-      if (full.residual_time < 0) throw std::runtime_error(fmt::format("calibration: mode {} never softens to the residual (threshold {:.4g} Pa, B {:.4g}, A {:.4g}, peak {:.4g} at strain {:.4g}, last stress {:.4g} at strain {:.4g}, damage {:.4g})", m.name, q.threshold, q.rate, q.onsager, full.peak_stress, full.strain_at_peak, full.stress.empty() ? 0.0 : full.stress.back(), full.strain.empty() ? 0.0 : full.strain.back(), full.damage.empty() ? 0.0 : full.damage.back()));
+      if (full.residual_time < 0)
+        throw std::runtime_error(
+            fmt::format("calibration: mode {} never softens to the residual (threshold {:.4g} Pa, "
+                        "B {:.4g}, A {:.4g}, peak {:.4g} at strain {:.4g}, last stress {:.4g} at "
+                        "strain {:.4g}, damage {:.4g})",
+                        m.name, q.threshold, q.rate, q.onsager, full.peak_stress,
+                        full.strain_at_peak, full.stress.empty() ? 0.0 : full.stress.back(),
+                        full.strain.empty() ? 0.0 : full.strain.back(),
+                        full.damage.empty() ? 0.0 : full.damage.back()));
       const double a_new = a_probe * dstar / full.dissipation_at_residual;
       change = std::abs(a_new / mp.onsager - 1);
       mp.onsager = a_new;
@@ -294,11 +311,18 @@ Calibration calibrate(const CompositeDamageParams& base, const CalibrationOption
   double dstar = kHuge;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     if (!is_tension_component(modes[i])) continue;
-    const double a_small = 1e-6 * modes[i].target / (base.stiffness(modes[i].component, modes[i].component) * mp[i].rate);
+    const double a_small = 1e-6 * modes[i].target /
+                           (base.stiffness(modes[i].component, modes[i].component) * mp[i].rate);
     ModeParams q = mp[i];
     q.onsager = a_small;
     const auto r = run_mode(work, modes[i], q, kHuge, opt, false);
-    if (r.residual_time < 0) throw std::runtime_error(fmt::format("calibration: mode {} never softens to the residual (threshold {:.4g} Pa, B {:.4g}, peak {:.4g} at strain {:.4g}, last stress {:.4g} at strain {:.4g}, damage {:.4g})", modes[i].name, q.threshold, q.rate, r.peak_stress, r.strain_at_peak, r.stress.empty() ? 0.0 : r.stress.back(), r.strain.empty() ? 0.0 : r.strain.back(), r.damage.empty() ? 0.0 : r.damage.back()));
+    if (r.residual_time < 0)
+      throw std::runtime_error(fmt::format(
+          "calibration: mode {} never softens to the residual (threshold {:.4g} Pa, B {:.4g}, peak "
+          "{:.4g} at strain {:.4g}, last stress {:.4g} at strain {:.4g}, damage {:.4g})",
+          modes[i].name, q.threshold, q.rate, r.peak_stress, r.strain_at_peak,
+          r.stress.empty() ? 0.0 : r.stress.back(), r.strain.empty() ? 0.0 : r.strain.back(),
+          r.damage.empty() ? 0.0 : r.damage.back()));
     per_unit_a[i] = r.dissipation_at_residual / a_small;
     dstar = std::min(dstar, 1e-6 * r.dissipation_at_residual);  // a trial scale with tiny A's
   }
@@ -309,7 +333,8 @@ Calibration calibrate(const CompositeDamageParams& base, const CalibrationOption
     for (std::size_t i = 0; i < modes.size(); ++i) {
       if (!is_tension_component(modes[i])) {
         for (std::size_t j = 0; j < modes.size(); ++j) {
-          if (is_tension_component(modes[j]) && modes[j].component == modes[i].component) mp[i].onsager = mp[j].onsager;
+          if (is_tension_component(modes[j]) && modes[j].component == modes[i].component)
+            mp[i].onsager = mp[j].onsager;
         }
       }
       set_mode(work, modes[i], mp[i]);
@@ -357,7 +382,8 @@ Calibration calibrate(const CompositeDamageParams& base, const CalibrationOption
     for (const double rate : {1e-3, 1.0, 1e2, opt.strain_rate, 1e4, 1e5}) {
       CalibrationOptions o = opt;
       o.strain_rate = rate;
-      mr.rate_sensitivity.emplace_back(rate, run_uniaxial(model, reference_test(modes[i], o, true)).peak_stress);
+      mr.rate_sensitivity.emplace_back(
+          rate, run_uniaxial(model, reference_test(modes[i], o, true)).peak_stress);
     }
     c.modes.push_back(std::move(mr));
   }

@@ -25,36 +25,37 @@
 namespace sphield::tools {
 
 struct UniaxialTest {
-  int component = 0;        // Voigt component in laminate axes (0..5)
-  double sign = 1;          // +1 tension / positive shear, -1 compression
-  double strain_rate = 0;   // 1/s (engineering for shear)
-  double strain_step = 0;   // strain increment per step
-  double max_strain = 0;    // stop after this strain
+  int component = 0;       // Voigt component in laminate axes (0..5)
+  double sign = 1;         // +1 tension / positive shear, -1 compression
+  double strain_rate = 0;  // 1/s (engineering for shear)
+  double strain_step = 0;  // strain increment per step
+  double max_strain = 0;   // stop after this strain
   bool stop_at_peak = false;
-  double residual = 0.1;    // record the time the stress falls to residual x peak
+  double residual = 0.1;  // record the time the stress falls to residual x peak
 };
 
 struct UniaxialResult {
-  double peak_stress = 0;      // |nominal| peak (Pa)
+  double peak_stress = 0;  // |nominal| peak (Pa)
   double strain_at_peak = 0;
   double damage_at_peak = 0;
   double time_at_peak = 0;
-  double residual_time = -1;   // s; -1 if not reached
+  double residual_time = -1;           // s; -1 if not reached
   double dissipation_at_residual = 0;  // D^C (J/kg) at residual_time
-  double failure_time = -1;    // s; -1 if the point did not fail
-  double eq14_at_failure = 0;  // |eq (14) damage-rate stress| just before failure (Pa)
+  double failure_time = -1;            // s; -1 if the point did not fail
+  double eq14_at_failure = 0;          // |eq (14) damage-rate stress| just before failure (Pa)
   std::vector<double> strain, stress, damage;  // history (|.| along the test axis)
 };
 
 /// Runs one uniaxial test on a copy of the model with the given (local = laminate) parameters.
-[[nodiscard]] UniaxialResult run_uniaxial(const solver::CompositeDamageModel& model, const UniaxialTest& test);
+[[nodiscard]] UniaxialResult run_uniaxial(const solver::CompositeDamageModel& model,
+                                          const UniaxialTest& test);
 
 struct Mode {
-  std::string name;       // "1t", "1c", ..., "12"
+  std::string name;  // "1t", "1c", ..., "12"
   int component = 0;
   double sign = 1;
-  double modulus = 0;     // uniaxial modulus of the equivalent medium along the test axis (Pa)
-  double target = 0;      // strength X of the mode (Pa)
+  double modulus = 0;       // uniaxial modulus of the equivalent medium along the test axis (Pa)
+  double target = 0;        // strength X of the mode (Pa)
   std::string target_rule;  // how the target follows from the ply strengths
 };
 
@@ -62,7 +63,7 @@ struct Mode {
 [[nodiscard]] std::vector<Mode> laminate_modes(const solver::CompositeDamageParams& p);
 
 struct CalibrationOptions {
-  double strain_rate = 400;     // 1/s
+  double strain_rate = 400;  // 1/s
   double peak_damage = 0.005;
   double residual = 0.1;
   double eq14_limit = 0.05;
@@ -71,8 +72,8 @@ struct CalibrationOptions {
 
 struct ModeResult {
   Mode mode;
-  double threshold = 0, rate = 0, onsager = 0;  // sigma_t|c|S, B, A_kk (matrix entry)
-  UniaxialResult at_reference;                  // with failure
+  double threshold = 0, rate = 0, onsager = 0;              // sigma_t|c|S, B, A_kk (matrix entry)
+  UniaxialResult at_reference;                              // with failure
   std::vector<std::pair<double, double>> rate_sensitivity;  // (strain rate, peak stress)
 };
 
@@ -82,8 +83,10 @@ struct Calibration {
 };
 
 /// Fits all modes; returns the parameters and the reference-rate results.
-[[nodiscard]] Calibration calibrate(const solver::CompositeDamageParams& base, const CalibrationOptions& opt);
+[[nodiscard]] Calibration calibrate(const solver::CompositeDamageParams& base,
+                                    const CalibrationOptions& opt);
 /// The calibrated parameters written into a copy of base (laminate axes).
-[[nodiscard]] solver::CompositeDamageParams apply(const solver::CompositeDamageParams& base, const Calibration& c);
+[[nodiscard]] solver::CompositeDamageParams apply(const solver::CompositeDamageParams& base,
+                                                  const Calibration& c);
 
 }  // namespace sphield::tools

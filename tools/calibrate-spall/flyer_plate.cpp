@@ -9,8 +9,8 @@ namespace sphield::calibration {
 namespace {
 
 using solver::Dissipation;
-using solver::MaterialPoint;
 using solver::Mat3;
+using solver::MaterialPoint;
 using solver::MetalDamageModel;
 using solver::StepInput;
 
@@ -28,8 +28,8 @@ std::vector<double> smooth(const std::vector<double>& v, std::size_t half) {
 
 }  // namespace
 
-void analyse_pullback(const std::vector<double>& t, const std::vector<double>& u, double rho0, double c0,
-                      FlyerPlateResult& r) {
+void analyse_pullback(const std::vector<double>& t, const std::vector<double>& u, double rho0,
+                      double c0, FlyerPlateResult& r) {
   if (u.size() < 10) return;
   const double dt = t[1] - t[0];
   const auto us = smooth(u, static_cast<std::size_t>(std::max(1.0, 5e-9 / dt)));
@@ -98,15 +98,16 @@ FlyerPlateResult simulate_flyer_plate(const FlyerPlateSetup& s) {
     mp[k].density = rho0;
   }
   const std::size_t cf = static_cast<std::size_t>(nf), ct = cf + 1;  // contact nodes
-  const std::size_t fs = N - 1;                                       // target free surface
-  const std::size_t gauge = cf + static_cast<std::size_t>(nt / 2);    // target mid-plane cell
+  const std::size_t fs = N - 1;                                      // target free surface
+  const std::size_t gauge = cf + static_cast<std::size_t>(nt / 2);   // target mid-plane cell
   bool in_contact = true;
   {  // the impact: the two contact nodes stick (momentum conserving)
     const double uc = (mnode[cf] * u[cf] + mnode[ct] * u[ct]) / (mnode[cf] + mnode[ct]);
     u[cf] = u[ct] = uc;
   }
-  const double end_time = s.end_time > 0 ? s.end_time
-                                         : 1.6 * (2.0 * s.flyer_thickness + s.target_thickness) / c0 + 1.0e-6;
+  const double end_time = s.end_time > 0
+                              ? s.end_time
+                              : 1.6 * (2.0 * s.flyer_thickness + s.target_thickness) / c0 + 1.0e-6;
   const auto energy = [&] {
     double total = 0;
     for (std::size_t j = 0; j < N; ++j) total += 0.5 * mnode[j] * u[j] * u[j];
@@ -179,7 +180,8 @@ FlyerPlateResult simulate_flyer_plate(const FlyerPlateSetup& s) {
       cs[k] = model.update(in, mp[k], &d);
       sxx[k] = mp[k].deviatoric_stress(0, 0);
       heat[k] += d.fracture * dt;
-      opening_work[k] += std::max(0.0, -mp[k].pressure) * std::max(0.0, mp[k].volume_damage - omega_old);
+      opening_work[k] +=
+          std::max(0.0, -mp[k].pressure) * std::max(0.0, mp[k].volume_damage - omega_old);
       q[k] = du < 0 ? rho * (s.q_quadratic * du * du + s.q_linear * cs[k] * (-du)) : 0.0;
       tension = std::max(tension, -mp[k].pressure);
     }

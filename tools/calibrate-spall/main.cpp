@@ -6,10 +6,9 @@
 //       --spall 0.81,0.96,1.08 --pressure 1.4,2.2,3.8 --fit -o cal.json
 //
 // Without --fit it only evaluates the material file as it is.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -18,12 +17,13 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "geometry/input_error.hpp"
-#include "geometry/particle_file.hpp"
-#include "geometry/units.hpp"
+#include "core/input_error.hpp"
+#include "core/particle_file.hpp"
+#include "core/units.hpp"
 #include "solver/materials/material_library.hpp"
 #include "tools/calibrate-spall/flyer_plate.hpp"
 
@@ -66,7 +66,8 @@ double misfit(const std::vector<FlyerPlateResult>& r, const std::vector<Test>& t
 
 // Nelder-Mead on x = log(parameters) (standard coefficients 1, 2, 0.5, 0.5).
 template <class F>
-std::vector<double> nelder_mead(F&& f, std::vector<double> x0, double step, int max_evaluations, int& used) {
+std::vector<double> nelder_mead(F&& f, std::vector<double> x0, double step, int max_evaluations,
+                                int& used) {
   const std::size_t n = x0.size();
   std::vector<std::vector<double>> s(n + 1, x0);
   std::vector<double> fs(n + 1);
@@ -96,8 +97,10 @@ std::vector<double> nelder_mead(F&& f, std::vector<double> x0, double step, int 
       const auto xe = combine(centroid, s[n], -2.0);
       const double fe = f(xe);
       ++used;
-      if (fe < fr) s[n] = xe, fs[n] = fe;
-      else s[n] = xr, fs[n] = fr;
+      if (fe < fr)
+        s[n] = xe, fs[n] = fe;
+      else
+        s[n] = xr, fs[n] = fr;
     } else if (fr < fs[n - 1]) {
       s[n] = xr, fs[n] = fr;
     } else {
@@ -119,17 +122,20 @@ std::vector<double> nelder_mead(F&& f, std::vector<double> x0, double step, int 
 }
 
 // A comma-separated list of numbers given to `option`; anything else is a one-line error naming it.
-std::vector<double> split_numbers(const std::string& option, const std::string& text, double scale) {
+std::vector<double> split_numbers(const std::string& option, const std::string& text,
+                                  double scale) {
   std::vector<double> out;
   std::size_t start = 0;
   while (start <= text.size()) {
     const auto comma = text.find(',', start);
-    const auto item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!item.empty()) {
       double value = 0;
       const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
       if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(value)) {
-        throw sphield::geometry::InputError(option + " = '" + text + "': '" + item + "' is not a number");
+        throw sphield::core::InputError(option + " = '" + text + "': '" + item +
+                                        "' is not a number");
       }
       out.push_back(value * scale);
     }
@@ -139,21 +145,26 @@ std::vector<double> split_numbers(const std::string& option, const std::string& 
   return out;
 }
 
-void print_table(const std::vector<Test>& tests, const std::vector<FlyerPlateResult>& r, std::ostream& os) {
+void print_table(const std::vector<Test>& tests, const std::vector<FlyerPlateResult>& r,
+                 std::ostream& os) {
   os << "| impact (m/s) | spall sim (GPa) | spall meas. (GPa) | error | peak -sigma_xx sim (GPa) | "
-        "peak p sim (GPa) | peak meas. (GPa) | error (sigma_xx) | strain rate (1/s) | omega max | failed cells |\n"
+        "peak p sim (GPa) | peak meas. (GPa) | error (sigma_xx) | strain rate (1/s) | omega max | "
+        "failed cells |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < tests.size(); ++i) {
     const auto& t = tests[i];
     const auto pct = [](double sim, double meas) {
-      return meas > 0 && sim > 0 ? fmt::format("{:+.1f} %", 100.0 * (sim / meas - 1.0)) : std::string("-");
+      return meas > 0 && sim > 0 ? fmt::format("{:+.1f} %", 100.0 * (sim / meas - 1.0))
+                                 : std::string("-");
     };
-    os << fmt::format("| {:.0f} | {:.3f} | {} | {} | {:.3f} | {:.3f} | {} | {} | {:.2g} | {:.3f} | {} |\n", t.velocity,
-                      r[i].spall_strength / 1e9, t.spall > 0 ? fmt::format("{:.2f}", t.spall / 1e9) : "-",
-                      pct(r[i].spall_strength, t.spall), r[i].peak_stress / 1e9, r[i].peak_pressure / 1e9,
-                      t.pressure > 0 ? fmt::format("{:.2f}", t.pressure / 1e9) : "-",
-                      pct(r[i].peak_stress, t.pressure), r[i].strain_rate, r[i].max_volume_damage,
-                      r[i].failed_cells);
+    os << fmt::format(
+        "| {:.0f} | {:.3f} | {} | {} | {:.3f} | {:.3f} | {} | {} | {:.2g} | {:.3f} | {} |\n",
+        t.velocity, r[i].spall_strength / 1e9,
+        t.spall > 0 ? fmt::format("{:.2f}", t.spall / 1e9) : "-", pct(r[i].spall_strength, t.spall),
+        r[i].peak_stress / 1e9, r[i].peak_pressure / 1e9,
+        t.pressure > 0 ? fmt::format("{:.2f}", t.pressure / 1e9) : "-",
+        pct(r[i].peak_stress, t.pressure), r[i].strain_rate, r[i].max_volume_damage,
+        r[i].failed_cells);
   }
 }
 
@@ -164,8 +175,9 @@ FlyerPlateResult analyse_run(const std::filesystem::path& run, double rho0, doub
   for (const auto& entry : std::filesystem::directory_iterator(run / "snapshots"))
     if (entry.path().extension() == ".h5") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  if (files.size() < 10) throw sphield::geometry::InputError(run.string() + ": fewer than 10 snapshots");
-  const auto first = sphield::geometry::read_particle_file(files.front());
+  if (files.size() < 10)
+    throw sphield::core::InputError(run.string() + ": fewer than 10 snapshots");
+  const auto first = sphield::core::read_particle_file(files.front());
   const auto target = static_cast<std::int32_t>(first.body_names.size()) - 1;  // the rear wall
   double rear = -1e300;
   for (std::size_t i = 0; i < first.size(); ++i)
@@ -183,11 +195,12 @@ FlyerPlateResult analyse_run(const std::filesystem::path& run, double rho0, doub
   const double mid = 0.5 * (front + rear);
   std::vector<std::size_t> gauge;
   for (std::size_t i = 0; i < first.size(); ++i)
-    if (first.body[i] == target && std::abs(first.position[i][1] - mid) < 3e-4 && std::abs(first.position[i][0]) < 2e-3)
+    if (first.body[i] == target && std::abs(first.position[i][1] - mid) < 3e-4 &&
+        std::abs(first.position[i][0]) < 2e-3)
       gauge.push_back(i);
   FlyerPlateResult r;
   for (const auto& f : files) {
-    const auto s = sphield::geometry::read_particle_file(f);
+    const auto s = sphield::core::read_particle_file(f);
     double v = 0;
     for (auto i : ids) v += s.velocity[i][1];
     r.time.push_back(s.time_s);
@@ -207,7 +220,8 @@ FlyerPlateResult analyse_run(const std::filesystem::path& run, double rho0, doub
         if (s.body[i] == target) r.max_volume_damage = std::max(r.max_volume_damage, it->second[i]);
     if (auto it = s.scalars.find("failed"); it != s.scalars.end()) {
       int failed = 0;
-      for (std::size_t i = 0; i < s.size(); ++i) failed += (s.body[i] == target && it->second[i] > 0.5) ? 1 : 0;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        failed += (s.body[i] == target && it->second[i] > 0.5) ? 1 : 0;
       r.failed_cells = failed;
     }
   }
@@ -228,17 +242,20 @@ int main(int argc, char** argv) {
   app.add_option("--materials-dir", materials_dir, "material library folder");
   app.add_option("--velocity", velocities, "impact velocities, m/s, comma separated")->required();
   app.add_option("--spall", spalls, "measured spall strengths, GPa, comma separated (0 = none)");
-  app.add_option("--pressure", pressures, "measured peak stresses, GPa, comma separated (0 = none)");
+  app.add_option("--pressure", pressures,
+                 "measured peak stresses, GPa, comma separated (0 = none)");
   app.add_option("--flyer", flyer, "flyer thickness (symmetric impact, same material)");
   app.add_option("--target", target, "target thickness");
   app.add_option("--cell", cell, "cell size");
   app.add_flag("--fit", fit, "fit sigma*, B, eta0 (then D* and Lambda1) to the spall strengths");
   app.add_flag("--derive", derive, "set Lambda1 and D* from the runs (implied by --fit)");
   app.add_option("--threshold-min", threshold_min, "lower bound of sigma* in the fit (GPa)");
-  app.add_option("--max-evaluations", max_evaluations, "Nelder-Mead budget (each = one run per velocity)");
+  app.add_option("--max-evaluations", max_evaluations,
+                 "Nelder-Mead budget (each = one run per velocity)");
   app.add_option("-o,--output", output, "JSON file with the setup, the results and the constants");
   std::vector<std::string> runs;
-  app.add_option("--from-runs", runs, "analyse sphield-solve run folders (one per velocity) instead of the 1-D model")
+  app.add_option("--from-runs", runs,
+                 "analyse sphield-solve run folders (one per velocity) instead of the 1-D model")
       ->delimiter(',');
   app.add_flag("--version", version, "print the version");
   try {
@@ -251,7 +268,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    namespace g = sphield::geometry;
+    namespace g = sphield::core;
     const auto mat = sphield::solver::load_material(materials_dir, material);
     const auto* model = std::get_if<sphield::solver::MetalDamageModel>(&mat.model);
     if (!model) throw g::InputError(material + ": model must be metal_damage");
@@ -260,9 +277,11 @@ int main(int argc, char** argv) {
 
     std::vector<Test> tests;
     for (double v : split_numbers("--velocity", velocities, 1.0)) tests.push_back({v, 0, 0});
-    const auto sp = split_numbers("--spall", spalls, 1e9), pr = split_numbers("--pressure", pressures, 1e9);
+    const auto sp = split_numbers("--spall", spalls, 1e9),
+               pr = split_numbers("--pressure", pressures, 1e9);
     if (sp.size() > tests.size() || pr.size() > tests.size()) {
-      throw g::InputError("--spall / --pressure: more values than --velocity has (" + std::to_string(tests.size()) + ")");
+      throw g::InputError("--spall / --pressure: more values than --velocity has (" +
+                          std::to_string(tests.size()) + ")");
     }
     for (std::size_t i = 0; i < tests.size(); ++i) {
       if (i < sp.size()) tests[i].spall = sp[i];
@@ -274,19 +293,25 @@ int main(int argc, char** argv) {
     base.cell_size = g::parse_quantity(cell, g::QuantityKind::length);
 
     if (!runs.empty()) {
-      if (runs.size() != tests.size()) throw g::InputError("--from-runs: give one run folder per --velocity");
+      if (runs.size() != tests.size())
+        throw g::InputError("--from-runs: give one run folder per --velocity");
       std::vector<FlyerPlateResult> results;
-      for (const auto& run : runs) results.push_back(analyse_run(run, p.eos.reference_density, p.eos.sound_speed));
-      std::cout << "SPH runs (gauge: mean over the target's mid-plane particles near the axis; -sigma_xx is -sigma_yy there)\n";
+      for (const auto& run : runs)
+        results.push_back(analyse_run(run, p.eos.reference_density, p.eos.sound_speed));
+      std::cout << "SPH runs (gauge: mean over the target's mid-plane particles near the axis; "
+                   "-sigma_xx is -sigma_yy there)\n";
       print_table(tests, results, std::cout);
       if (!output.empty()) {
         nlohmann::json j;
         j["material"] = material;
         for (std::size_t i = 0; i < tests.size(); ++i)
-          j["runs"].push_back({{"run", runs[i]}, {"velocity_m_s", tests[i].velocity},
+          j["runs"].push_back({{"run", runs[i]},
+                               {"velocity_m_s", tests[i].velocity},
                                {"spall_strength_pa", results[i].spall_strength},
-                               {"peak_stress_pa", results[i].peak_stress}, {"peak_pressure_pa", results[i].peak_pressure},
-                               {"time_s", results[i].time}, {"free_surface_velocity_m_s", results[i].free_surface_velocity}});
+                               {"peak_stress_pa", results[i].peak_stress},
+                               {"peak_pressure_pa", results[i].peak_pressure},
+                               {"time_s", results[i].time},
+                               {"free_surface_velocity_m_s", results[i].free_surface_velocity}});
         std::ofstream(output) << j.dump(1) << "\n";
       }
       return 0;
@@ -302,16 +327,16 @@ int main(int argc, char** argv) {
       };
       const auto objective = [&](const std::vector<double>& x) {
         const double f = misfit(run_all(base, apply(x), tests), tests);
-        std::cerr << fmt::format("  sigma* {:.4g} GPa  B {:.4g} 1/(Pa s)  eta0 {:.4g} Pa s  misfit {:.4g}\n",
-                                 threshold_min + std::exp(x[0]) / 1e9, std::exp(x[1]), std::exp(x[2]), f);
+        std::cerr << fmt::format(
+            "  sigma* {:.4g} GPa  B {:.4g} 1/(Pa s)  eta0 {:.4g} Pa s  misfit {:.4g}\n",
+            threshold_min + std::exp(x[0]) / 1e9, std::exp(x[1]), std::exp(x[2]), f);
         return f;
       };
-      const auto best = nelder_mead(
-          objective,
-          {std::log(std::max(p.nucleation_threshold - threshold_min * 1e9, 1e6)), std::log(p.nucleation_rate),
-           std::log(p.viscosity)},
-          0.4,
-          max_evaluations, evaluations);
+      const auto best =
+          nelder_mead(objective,
+                      {std::log(std::max(p.nucleation_threshold - threshold_min * 1e9, 1e6)),
+                       std::log(p.nucleation_rate), std::log(p.viscosity)},
+                      0.4, max_evaluations, evaluations);
       p = apply(best);
     }
     if (fit || derive) {
@@ -333,43 +358,61 @@ int main(int argc, char** argv) {
         bulk = std::max(bulk, ri.bulk_dissipation);
         if (ri.max_volume_damage >= 0.3) plane = std::min(plane, ri.spall_plane_dissipation);
       }
-      if (std::isfinite(plane) && plane > bulk) p.critical_dissipation = std::sqrt(plane * bulk);
-      else std::cerr << "warning: no run spalls through, or its plane dissipates less than the bulk: D* left infinite\n";
+      if (std::isfinite(plane) && plane > bulk)
+        p.critical_dissipation = std::sqrt(plane * bulk);
+      else
+        std::cerr << "warning: no run spalls through, or its plane dissipates less than the bulk: "
+                     "D* left infinite\n";
     } else {
       p.critical_dissipation = model->params().critical_dissipation;
     }
     const auto results = run_all(base, p, tests);
     print_table(tests, results, std::cout);
     std::cout << fmt::format(
-        "\nconstants: nucleation_threshold = \"{:.4g} GPa\", nucleation_rate = \"{:.4g} 1/(Pa*s)\", "
-        "viscosity = \"{:.4g} Pa*s\", volume_damage_dissipation = \"{:.4g} Pa*s\", critical_dissipation = "
+        "\nconstants: nucleation_threshold = \"{:.4g} GPa\", nucleation_rate = \"{:.4g} "
+        "1/(Pa*s)\", "
+        "viscosity = \"{:.4g} Pa*s\", volume_damage_dissipation = \"{:.4g} Pa*s\", "
+        "critical_dissipation = "
         "\"{:.4g} J/kg\"\n",
         p.nucleation_threshold / 1e9, p.nucleation_rate, p.viscosity, p.volume_damage_dissipation,
         p.critical_dissipation);
     if (!output.empty()) {
       nlohmann::json j;
       j["material"] = material;
-      j["setup"] = {{"flyer_thickness_m", base.flyer_thickness}, {"target_thickness_m", base.target_thickness},
-                    {"cell_size_m", base.cell_size}, {"evaluations", evaluations}};
-      j["constants"] = {{"nucleation_threshold_pa", p.nucleation_threshold}, {"nucleation_rate_per_pa_s", p.nucleation_rate},
-                        {"viscosity_pa_s", p.viscosity}, {"volume_damage_dissipation_pa_s", p.volume_damage_dissipation},
-                        {"critical_dissipation_j_kg", std::isfinite(p.critical_dissipation) ? p.critical_dissipation : -1.0}};
+      j["setup"] = {{"flyer_thickness_m", base.flyer_thickness},
+                    {"target_thickness_m", base.target_thickness},
+                    {"cell_size_m", base.cell_size},
+                    {"evaluations", evaluations}};
+      j["constants"] = {{"nucleation_threshold_pa", p.nucleation_threshold},
+                        {"nucleation_rate_per_pa_s", p.nucleation_rate},
+                        {"viscosity_pa_s", p.viscosity},
+                        {"volume_damage_dissipation_pa_s", p.volume_damage_dissipation},
+                        {"critical_dissipation_j_kg",
+                         std::isfinite(p.critical_dissipation) ? p.critical_dissipation : -1.0}};
       for (std::size_t i = 0; i < tests.size(); ++i) {
         const auto& r = results[i];
-        j["runs"].push_back({{"velocity_m_s", tests[i].velocity}, {"spall_measured_pa", tests[i].spall},
-                             {"pressure_measured_pa", tests[i].pressure}, {"spall_strength_pa", r.spall_strength},
-                             {"peak_stress_pa", r.peak_stress}, {"peak_pressure_pa", r.peak_pressure},
-                             {"strain_rate_per_s", r.strain_rate}, {"max_volume_damage", r.max_volume_damage},
-                             {"spall_plane_m", r.spall_plane}, {"spall_plane_dissipation_j_kg", r.spall_plane_dissipation},
-                             {"bulk_dissipation_j_kg", r.bulk_dissipation}, {"failed_cells", r.failed_cells},
-                             {"energy_error", r.energy_error}, {"time_s", r.time},
+        j["runs"].push_back({{"velocity_m_s", tests[i].velocity},
+                             {"spall_measured_pa", tests[i].spall},
+                             {"pressure_measured_pa", tests[i].pressure},
+                             {"spall_strength_pa", r.spall_strength},
+                             {"peak_stress_pa", r.peak_stress},
+                             {"peak_pressure_pa", r.peak_pressure},
+                             {"strain_rate_per_s", r.strain_rate},
+                             {"max_volume_damage", r.max_volume_damage},
+                             {"spall_plane_m", r.spall_plane},
+                             {"spall_plane_dissipation_j_kg", r.spall_plane_dissipation},
+                             {"bulk_dissipation_j_kg", r.bulk_dissipation},
+                             {"failed_cells", r.failed_cells},
+                             {"energy_error", r.energy_error},
+                             {"time_s", r.time},
                              {"free_surface_velocity_m_s", r.free_surface_velocity},
-                             {"gauge_pressure_pa", r.gauge_pressure}, {"gauge_stress_pa", r.gauge_stress}});
+                             {"gauge_pressure_pa", r.gauge_pressure},
+                             {"gauge_stress_pa", r.gauge_stress}});
       }
       std::ofstream(output) << j.dump(1) << "\n";
     }
   } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::geometry::one_line(e.what()) << "\n";
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
     return 2;
   }
   return 0;

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <iostream>
 
-#include "geometry/case_reference.hpp"
+#include "core/case_reference.hpp"
 
 int main(int argc, char** argv) {
   constexpr const char* usage =
@@ -19,6 +19,6 @@ int main(int argc, char** argv) {
     std::cerr << "error: expected one argument, case-reference (see --help)\n";
     return 2;
   }
-  std::cout << sphield::geometry::case_reference_markdown();
+  std::cout << sphield::core::case_reference_markdown();
   return std::cout ? 0 : 1;
 }

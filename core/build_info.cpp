@@ -1,0 +1,19 @@
+#include "core/build_info.hpp"
+
+#ifndef SPHIELD_VERSION
+#error "SPHIELD_VERSION must be defined by the build (geometry/CMakeLists.txt)"
+#endif
+#ifndef SPHIELD_GIT_REVISION
+#error "SPHIELD_GIT_REVISION must be defined by the build (geometry/CMakeLists.txt)"
+#endif
+
+namespace sphield::core {
+
+std::string sphield_version() { return SPHIELD_VERSION; }
+
+std::string git_revision() {
+  const std::string revision = SPHIELD_GIT_REVISION;
+  return revision.empty() ? std::string("unknown") : revision;
+}
+
+}  // namespace sphield::core
