@@ -1,6 +1,7 @@
-// The shipped spall calibration (issue 4) against the measurements it was calibrated on:
+// The shipped spall calibration against the measurements it was calibrated on:
 // Al 6061 plate impacts at 196 / 288 / 490 m/s, spall strength 0.81 / 0.96 / 1.08 GPa, peak
-// stress 1.4 / 2.2 / 3.8 GPa (shared/data/REFERENCE.md section 2), simulated with the
+// stress 1.4 / 2.2 / 3.8 GPa (the published plate-impact tests "Determination of Hugoniot and
+// strength properties of 6061 aluminium alloy under dynamic loading"), simulated with the
 // calibration tool's 1-D model and the library's material file as shipped (failure on).
 #include <catch2/catch.hpp>
 #include <filesystem>
