@@ -9,8 +9,12 @@ add_library(sphield_core
   particle_set.cpp
   toml_reader.cpp
   lattice.cpp
+  parameters.cpp
+  key_reference.cpp
+  case_keys.cpp
   case_reader.cpp
   case_reference.cpp
+  cli_main.cpp
   atomic_file.cpp
   particle_file.cpp
   layout_fingerprint.cpp
@@ -23,5 +27,5 @@ target_compile_definitions(sphield_core PUBLIC
 # No source-tree path is compiled in: the binaries find <exe dir>/../share/sphield/materials,
 # installed or in the build tree (core/install_paths.hpp, cmake/SphieldInstall.cmake).
 target_link_libraries(sphield_core
-  PUBLIC tomlplusplus::tomlplusplus fmt::fmt
+  PUBLIC tomlplusplus::tomlplusplus fmt::fmt CLI11::CLI11
   PRIVATE sphield::warnings hdf5::hdf5)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parameters.hpp"
 #include "core/particle_set.hpp"
 #include "core/units.hpp"
 
@@ -129,22 +130,12 @@ struct Case {
                                   const std::vector<std::string>& overrides,
                                   const std::filesystem::path& materials_dir);
 
-/// One declared key, for --help, the user guide and the guide-vs-reader test.
-/// case_keys() lists every accepted key, sections included ("case" of type "table", "layer"
-/// of type "array of tables"); the reader takes kinds, defaults, choices and ranges from it.
-struct KeyDeclaration {
-  std::string path;           // "projectile.diameter", "layer[].thickness"
-  QuantityKind kind;          // dimensionless for strings/bools/ints
-  std::string type;           // "quantity" | "string" | "bool" | "integer" | "number"
-                              // | "table" | "array of tables"
-  std::string default_value;  // "" when required (or required only with some other setting,
-                              // as the description says); "{}" for an optional section;
-                              // may name a rule: "case.spacing", "square (2-D), cubic (3-D)"
-  std::string range;          // "> 0", ">= 0", "[1.0, 2.5]", "[0 deg, 90 deg)" or, for strings,
-                              // the choices "planar|axisymmetric|3d"; "" when free
-  std::string description;
-};
+/// Every key of a case file, sections included ("case" of type "table", "layer" of type
+/// "array of tables"), declared once in core/case_keys.cpp (KeyDeclaration: core/parameters.hpp);
+/// the reader takes kinds, defaults, choices and ranges from it and the user guide is
+/// generated from it.
 [[nodiscard]] const std::vector<KeyDeclaration>& case_keys();
+[[nodiscard]] const KeyTable& case_key_table();
 
 /// The layout's particle count, estimated from the geometry before any lattice exists: per
 /// body, the lattice sites of its modelled bounding box (at least one per axis; the 2-D

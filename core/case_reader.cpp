@@ -1,6 +1,7 @@
-// The case reader. Every key is declared once in case_keys() with its kind, default, range and
-// description; SectionReader takes the kind, default and range from there, so the user guide
-// (generated from case_keys()) and the reader cannot disagree. Rules that tie keys together
+// The case reader. Every key is declared once in case_keys() (core/case_keys.cpp) with its kind,
+// default, range and description; each section is read by a core::DeclaredReader, which takes
+// the kind, default and range from there, so the user guide (generated from case_keys()) and the
+// reader cannot disagree. Rules that tie keys together
 // (lattice vs dimension, layer stacking, projectile placement, files that must exist) follow
 // the per-key reading, each failing on the key the user has to change.
 #include <fmt/format.h>
@@ -23,6 +24,7 @@
 #include "core/input_error.hpp"
 #include "core/install_paths.hpp"
 #include "core/lattice.hpp"
+#include "core/parameters.hpp"
 #include "core/toml_reader.hpp"
 
 namespace sphield::core {
@@ -30,206 +32,11 @@ namespace {
 
 using Kind = QuantityKind;
 
-std::vector<KeyDeclaration> declare_case_keys() {
-  const Kind none = Kind::dimensionless;
-  return {
-      // Sections.
-      {"case", none, "table", "", "", "The run: name, dimension, resolution and end time."},
-      {"projectile", none, "table", "", "", "The threat: material, shape, size, speed, angle."},
-      {"layer", none, "array of tables", "", "",
-       "The shield's layers, front to back; the last one is the rear wall."},
-      {"solver", none, "table", "{}", "", "SPH solver settings (all optional)."},
-      {"output", none, "table", "{}", "", "What a run writes and how often (all optional)."},
-      // [case]
-      {"case.name", none, "string", "", "", "Case name, used in output metadata and reports."},
-      {"case.dimension", none, "string", "axisymmetric", "planar|axisymmetric|3d",
-       "2-D planar cross-section, 2-D axisymmetric (x = r >= 0, normal impact only) or 3-D."},
-      {"case.spacing", Kind::length, "quantity", "", "> 0", "Initial particle spacing."},
-      {"case.end_time", Kind::time, "quantity", "", "> 0", "Simulated time at which a run stops."},
-      {"case.lattice", none, "string", "square (2-D), cubic (3-D)",
-       "square|hexagonal|cubic|close_packed",
-       "Particle lattice: square or hexagonal in 2-D, cubic or close_packed in 3-D."},
-      {"case.smoothing_length_factor", none, "number", "1.3", "[1.0, 2.5]",
-       "Initial smoothing length over spacing (h = factor * spacing)."},
-      {"case.symmetry", none, "string", "none", "none|half|quarter",
-       "3-D normal impact only: model x >= 0 (half) or x, y >= 0 (quarter)."},
-      {"case.min_particles_through_thickness", none, "integer", "2", "[2, 100]",
-       "The layout fails when a layer has fewer particles through its thickness (warns below 4) "
-       "or across its width (the radius in axisymmetric runs)."},
-      {"case.max_particles", none, "integer", "10000000", "[1, 1000000000]",
-       "The case is refused when its particle count, estimated from the geometry before any "
-       "lattice is made, is larger: a guard against a spacing or size that would fill the memory "
-       "(a 3-D solve takes about 6 kB per particle, so 10 million need some 60 GB). Raise it for "
-       "a bigger run."},
-      // [projectile]
-      {"projectile.material", none, "string", "", "",
-       "Material name; materials/<name>.toml must exist."},
-      {"projectile.shape", none, "string", "sphere", "sphere|cylinder|mesh",
-       "Sphere, cylinder (axis along the velocity) or closed triangle mesh."},
-      {"projectile.diameter", Kind::length, "quantity", "", "> 0",
-       "Diameter; required for sphere and cylinder, not used for mesh."},
-      {"projectile.length", Kind::length, "quantity", "", "> 0",
-       "Cylinder length along its axis; required for and only used with shape = \"cylinder\"."},
-      {"projectile.file", none, "string", "", "",
-       "Closed triangle mesh (STL, OFF, OBJ or PLY), relative to the case file's folder (without "
-       "'..') or "
-       "absolute; required for and only used with shape = \"mesh\"."},
-      {"projectile.scale", Kind::length, "quantity", "1 m", "> 0",
-       "Length of one mesh-file unit (\"1 mm\" for a file in millimetres); mesh only."},
-      {"projectile.velocity", Kind::velocity, "quantity", "", "> 0", "Impact speed."},
-      {"projectile.angle", Kind::angle, "quantity", "0 deg", "[0 deg, 90 deg)",
-       "Impact angle from the shield normal, tilted towards +x; 0 in axisymmetric runs and "
-       "with symmetry planes."},
-      {"projectile.standoff", Kind::length, "quantity", "case.spacing", ">= 0",
-       "Gap from the projectile's leading point to the first layer's front face "
-       "(default: one particle spacing)."},
-      // [[layer]]
-      {"layer[].name", none, "string", "", "",
-       "Body name, unique; not \"projectile\". The last layer is the rear wall."},
-      {"layer[].material", none, "string", "", "",
-       "Material name; materials/<name>.toml must exist."},
-      {"layer[].thickness", Kind::length, "quantity", "", "> 0",
-       "Thickness along the stacking axis."},
-      {"layer[].gap", Kind::length, "quantity", "0 mm", ">= 0",
-       "Empty space from the previous layer's rear face; 0 for the first layer."},
-      {"layer[].width", Kind::length, "quantity", "", "> 0",
-       "Lateral extent (the diameter in axisymmetric and 3-D runs)."},
-      {"layer[].layup_angle", Kind::angle, "quantity", "0 deg", "[-90 deg, 90 deg]",
-       "Composite fibre direction from the lateral axis, in the layer's plane."},
-      // [solver]
-      {"solver.kernel", none, "string", "wendland_c2", "cubic_spline|wendland_c2", "SPH kernel."},
-      {"solver.cfl", none, "number", "0.3", "(0, 1]", "Courant number of the time step."},
-      {"solver.artificial_viscosity_alpha", none, "number", "1.0", ">= 0",
-       "Monaghan artificial viscosity, linear term."},
-      {"solver.artificial_viscosity_beta", none, "number", "2.0", ">= 0",
-       "Monaghan artificial viscosity, quadratic term."},
-      {"solver.artificial_stress", none, "bool", "true", "",
-       "Gray-Monaghan-Swift (2001) artificial stress against the tensile instability."},
-      {"solver.artificial_stress_epsilon", none, "number", "0.3", "[0, 1]",
-       "Artificial stress strength."},
-      {"solver.variable_smoothing_length", none, "bool", "true", "", "Evolve h with the density."},
-      {"solver.neighbour_skin", none, "number", "0.2", "[0, 1]",
-       "Neighbour-list skin as a fraction of the support radius."},
-      {"solver.min_dt", Kind::time, "quantity", "1e-14 s", "> 0",
-       "A time step below this stops the run as unstable."},
-      {"solver.initial_temperature", Kind::temperature, "quantity", "293 K", "> 0",
-       "Initial temperature of every body."},
-      {"solver.heat_conduction", none, "number", "1", "[0, 1]",
-       "Heat conduction in the metals' heat equation (1 = on, 0 = off)."},
-      {"solver.material_model", none, "string", "auto", "auto|elastic_plastic|hydro",
-       "auto: each material's own model; else every metal_damage material runs this simpler "
-       "model."},
-      {"solver.gradient_correction", none, "bool", "false", "",
-       "Randles-Libersky normalisation of the velocity gradient (experimental)."},
-      {"solver.force_correction", none, "bool", "false", "",
-       "Momentum and energy sums as the exact partner of the corrected velocity gradient (bending "
-       "of thin plates: removes a free-surface stiffness error; needs gradient_correction)."},
-      {"solver.hourglass_stiffness", none, "number", "0", "[0, 10]",
-       "Hourglass control against the initial configuration (Ganzenmueller 2015): stiffness of the "
-       "pair springs on non-affine motion, in units of the shear modulus; 0 = off. For elastic "
-       "structures with moderate deformation (oscillating plate); planar or 3-D without symmetry "
-       "planes."},
-      // [output]
-      {"output.snapshot_every", Kind::time, "quantity", "1 us", "> 0",
-       "Simulated time between snapshots."},
-      {"output.vtk", none, "bool", "true", "", "Also write VTK (.vtu + .pvd) snapshots."},
-      {"output.checkpoint_every", Kind::time, "quantity", "0 s", ">= 0",
-       "Simulated time between checkpoints (0: at each snapshot)."},
-  };
-}
-
-// ---- Declarations: lookup, defaults, ranges --------------------------------------------------
-
-std::string_view section_of(std::string_view path) {
-  const auto dot = path.rfind('.');
-  return dot == std::string_view::npos ? std::string_view{} : path.substr(0, dot);
-}
-
-std::string leaf_of(std::string_view path) {
-  const auto dot = path.rfind('.');
-  return std::string(dot == std::string_view::npos ? path : path.substr(dot + 1));
-}
-
-const KeyDeclaration& declaration(const std::string& path) {
-  for (const auto& key : case_keys()) {
-    if (key.path == path) return key;
-  }
-  throw std::logic_error("case key '" + path + "' is not declared in case_keys()");
-}
-
 std::string_view trim(std::string_view text) {
   constexpr std::string_view blanks = " \t";
   const auto first = text.find_first_not_of(blanks);
   if (first == std::string_view::npos) return {};
   return text.substr(first, text.find_last_not_of(blanks) - first + 1);
-}
-
-std::vector<std::string> choices_of(const KeyDeclaration& key) {
-  std::vector<std::string> choices;
-  std::string_view rest = key.range;
-  while (!rest.empty()) {
-    const auto bar = rest.find('|');
-    choices.emplace_back(rest.substr(0, bar));
-    rest = bar == std::string_view::npos ? std::string_view{} : rest.substr(bar + 1);
-  }
-  return choices;
-}
-
-// A bound in a range text: a plain number (SI) or a quantity ("90 deg").
-double parse_bound(std::string_view text, Kind kind) {
-  text = trim(text);
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error == std::errc{} && end == text.data() + text.size()) return value;
-  return parse_quantity(text, kind);
-}
-
-// An interval from "> 0", ">= 0", "< x", "<= x", "[a, b]", "(a, b]", "[a, b)", "(a, b)".
-struct Interval {
-  std::optional<double> lo, hi;
-  bool lo_open = false;
-  bool hi_open = false;
-  [[nodiscard]] bool contains(double v) const {
-    if (lo && (lo_open ? !(v > *lo) : !(v >= *lo))) return false;
-    if (hi && (hi_open ? !(v < *hi) : !(v <= *hi))) return false;
-    return true;
-  }
-};
-
-Interval parse_comparison(std::string_view range, Kind kind) {
-  Interval interval;
-  const bool or_equal = range.size() > 1 && range[1] == '=';
-  const double bound = parse_bound(range.substr(or_equal ? 2 : 1), kind);
-  if (range[0] == '>') {
-    interval.lo = bound;
-    interval.lo_open = !or_equal;
-  } else {
-    interval.hi = bound;
-    interval.hi_open = !or_equal;
-  }
-  return interval;
-}
-
-Interval parse_range(const KeyDeclaration& key) {
-  const std::string_view range = trim(key.range);
-  if (range.front() == '>' || range.front() == '<') return parse_comparison(range, key.kind);
-  const auto comma = range.find(',');
-  const bool bracketed = (range.front() == '[' || range.front() == '(') &&
-                         (range.back() == ']' || range.back() == ')');
-  if (!bracketed || comma == std::string_view::npos) {
-    throw std::logic_error("case key '" + key.path + "': unreadable range '" + key.range + "'");
-  }
-  Interval interval;
-  interval.lo = parse_bound(range.substr(1, comma - 1), key.kind);
-  interval.hi = parse_bound(range.substr(comma + 1, range.size() - comma - 2), key.kind);
-  interval.lo_open = range.front() == '(';
-  interval.hi_open = range.back() == ')';
-  return interval;
-}
-
-std::string range_reason(const KeyDeclaration& key) {
-  const bool comparison = key.range.front() == '>' || key.range.front() == '<';
-  return (comparison ? "must be " : "must be in ") + key.range;
 }
 
 // ---- Enum names ----------------------------------------------------------------------------
@@ -267,99 +74,13 @@ std::string name_of(const NameTable<Enum, N>& table, Enum value) {
 
 // ---- One section, read through its declarations --------------------------------------------
 
-class SectionReader {
+// message_prefix names the table in messages ("layer[2]"); section names its declarations
+// ("layer[]"). Keys not declared for the section are rejected at once (core/parameters.hpp).
+class SectionReader : public DeclaredReader {
  public:
-  // message_prefix names the table in messages ("layer[2]"); section names its declarations
-  // ("layer[]"). Keys not declared for the section are rejected at once, so a misspelt key is
-  // reported as unknown rather than as the missing key it was meant to be.
   SectionReader(const toml::table& table, const std::filesystem::path& file,
                 const std::string& message_prefix, std::string section)
-      : reader_(table, file, message_prefix), section_(std::move(section)) {
-    for (const auto& key : case_keys()) {
-      if (section_of(key.path) == section_) reader_.allow(leaf_of(key.path));
-    }
-    reader_.finish();
-  }
-
-  double quantity(const std::string& name, std::optional<double> computed_default = {},
-                  bool check_range = true) {
-    const KeyDeclaration& key = declared(name, "quantity");
-    if (!computed_default && !key.default_value.empty()) {
-      computed_default = parse_quantity(key.default_value, key.kind);
-    }
-    const double value = reader_.quantity(name, key.kind, computed_default);
-    if (check_range) check(key, value);
-    return value;
-  }
-
-  double number(const std::string& name) {
-    const KeyDeclaration& key = declared(name, "number");
-    const double value = reader_.number(name, parse_declared_number(key));
-    check(key, value);
-    return value;
-  }
-
-  long long integer(const std::string& name) {
-    const KeyDeclaration& key = declared(name, "integer");
-    std::optional<long long> fallback;
-    if (!key.default_value.empty()) fallback = std::stoll(key.default_value);
-    const long long value = reader_.integer(name, fallback);
-    check(key, static_cast<double>(value));
-    return value;
-  }
-
-  bool boolean(const std::string& name) {
-    const KeyDeclaration& key = declared(name, "bool");
-    std::optional<bool> fallback;
-    if (!key.default_value.empty()) fallback = key.default_value == "true";
-    return reader_.boolean(name, fallback);
-  }
-
-  // A free string, or one of the declared choices.
-  std::string string(const std::string& name, std::optional<std::string> computed_default = {}) {
-    const KeyDeclaration& key = declared(name, "string");
-    if (!computed_default && !key.default_value.empty()) computed_default = key.default_value;
-    if (key.range.empty()) return reader_.string(name, computed_default);
-    return reader_.choice(name, choices_of(key), computed_default);
-  }
-
-  // A section: required unless declared with default "{}".
-  const toml::table* table(const std::string& name) {
-    return reader_.table(name, declared(name, "table").default_value.empty());
-  }
-  std::vector<const toml::table*> table_array(const std::string& name) {
-    return reader_.table_array(name, declared(name, "array of tables").default_value.empty());
-  }
-
-  [[nodiscard]] bool has(const std::string& name) const { return reader_.has(name); }
-  [[noreturn]] void fail(const std::string& name, const std::string& reason) const {
-    reader_.fail(name, reason);
-  }
-
- private:
-  // The declaration of name, which must be of the type the accessor reads.
-  const KeyDeclaration& declared(const std::string& name, std::string_view type) const {
-    const KeyDeclaration& key = declaration(section_.empty() ? name : section_ + "." + name);
-    if (key.type != type) {
-      throw std::logic_error("case key '" + key.path + "' is declared as " + key.type +
-                             ", read as " + std::string(type));
-    }
-    return key;
-  }
-
-  static std::optional<double> parse_declared_number(const KeyDeclaration& key) {
-    if (key.default_value.empty()) return {};
-    return parse_bound(key.default_value, Kind::dimensionless);
-  }
-
-  void check(const KeyDeclaration& key, double value) const {
-    if (!key.range.empty() && !parse_range(key).contains(value)) {
-      reader_.fail(leaf_of(key.path), range_reason(key));
-    }
-  }
-
-  TableReader reader_;
-  std::string section_;
+      : DeclaredReader(case_key_table(), table, file, message_prefix, std::move(section)) {}
 };
 
 // ---- Rules on single keys ------------------------------------------------------------------
@@ -655,11 +376,6 @@ std::string to_string(Lattice lattice) { return name_of(lattice_names, lattice);
 std::string to_string(ProjectileShape shape) { return name_of(shape_names, shape); }
 std::string to_string(Symmetry symmetry) { return name_of(symmetry_names, symmetry); }
 std::string to_string(KernelKind kernel) { return name_of(kernel_names, kernel); }
-
-const std::vector<KeyDeclaration>& case_keys() {
-  static const std::vector<KeyDeclaration> keys = declare_case_keys();
-  return keys;
-}
 
 // ---- Size and resolution checks before any lattice exists ---------------------------------
 
