@@ -9,10 +9,14 @@ add_library(sphield_studies
   case_runner.cpp
   executor.cpp
   mpi_executor.cpp
+  study_keys.cpp
   study_file.cpp
+  study_reference.cpp
   overlay.cpp
   study_driver.cpp
   validation.cpp
+  validation_output.cpp
+  validation_shots.cpp
 )
 add_library(sphield::studies ALIAS sphield_studies)
 target_link_libraries(sphield_studies

@@ -116,8 +116,10 @@ BallisticLimitSearch::BallisticLimitSearch(const SearchSettings& settings, doubl
   if (!(ble_estimate_m > 0) || !std::isfinite(ble_estimate_m)) {
     throw std::invalid_argument("search: the BLE estimate must be a positive diameter");
   }
-  if (!(s.relative_tolerance >= 1e-4 && s.relative_tolerance <= 1.0)) {
-    throw std::invalid_argument("search: relative_tolerance must be in [1e-4, 1]");
+  if (!(s.relative_tolerance >= min_relative_tolerance &&
+        s.relative_tolerance <= max_relative_tolerance)) {
+    throw std::invalid_argument(fmt::format("search: relative_tolerance must be in [{:g}, {:g}]",
+                                            min_relative_tolerance, max_relative_tolerance));
   }
   if (!(s.lower_factor > 0 && s.upper_factor > s.lower_factor)) {
     throw std::invalid_argument("search: need 0 < lower_factor < upper_factor");

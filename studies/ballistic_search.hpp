@@ -44,8 +44,13 @@ enum class Verdict { not_perforated, perforated, failed };
     Verdict verdict);  // "not_perforated" | "perforated" | "failed"
 [[nodiscard]] Verdict verdict_from_string(std::string_view text);  // throws std::invalid_argument
 
+/// The range of SearchSettings::relative_tolerance, checked by BallisticSearch and declared
+/// for study files (studies/study_keys.cpp) from these two numbers.
+inline constexpr double min_relative_tolerance = 1e-4;
+inline constexpr double max_relative_tolerance = 1.0;
+
 struct SearchSettings {
-  double relative_tolerance = 0.05;  // converged when (U - L) <= tol * sqrt(L U); [1e-4, 1]
+  double relative_tolerance = 0.05;  // converged when (U - L) <= tol * sqrt(L U)
   double lower_factor = 0.7;         // initial bracket [lower_factor d0, upper_factor d0]
   double upper_factor = 1.4;
   double widening_factor = 2.0;  // > 1

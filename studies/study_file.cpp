@@ -1,3 +1,7 @@
+// Study files (see study_file.hpp): every key is read through its declaration in study_keys()
+// (studies/study_keys.cpp), which gives its kind, default and range; the rules that tie keys
+// together (a key only used with some setting, the BLE's shield from the base case, every point
+// of the sweep a valid case) follow, each failing on the key the user has to change.
 #include "studies/study_file.hpp"
 
 #include <fmt/format.h>
@@ -10,18 +14,20 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "core/input_error.hpp"
 #include "core/material_density.hpp"
+#include "core/parameters.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 #include "studies/case_runner.hpp"
+#include "studies/study_keys.hpp"
 
 namespace sphield::studies {
 namespace fs = std::filesystem;
 using core::InputError;
 using core::QuantityKind;
-using core::TableReader;
 
 std::string to_string(StudyMode mode) { return mode == StudyMode::grid ? "grid" : "bisection"; }
 std::string to_string(ResolutionRule rule) {
@@ -30,12 +36,20 @@ std::string to_string(ResolutionRule rule) {
 
 namespace {
 
+using core::DeclaredReader;
+
+DeclaredReader section_reader(const toml::table& table, const fs::path& file,
+                              const std::string& section) {
+  return DeclaredReader(study_keys(), table, file, section, section);
+}
+
 /// One element of a quantity list; errors name the list key and the element.
-double list_element(TableReader& r, const std::string& key, const toml::node& element,
+double list_element(DeclaredReader& r, const std::string& key, const toml::node& element,
                     std::size_t index, QuantityKind kind) {
   const auto* text = element.as_string();
-  if (text == nullptr)
+  if (text == nullptr) {
     r.fail(key, fmt::format("element {} is not a quantity string such as \"2 km/s\"", index + 1));
+  }
   try {
     return core::parse_quantity(text->get(), kind);
   } catch (const std::invalid_argument& e) {
@@ -43,66 +57,86 @@ double list_element(TableReader& r, const std::string& key, const toml::node& el
   }
 }
 
-/// A list of quantities ["2 km/s", ...] (or, with allow_range, {from, to, count}).
-std::vector<double> quantity_list(TableReader& r, const toml::table& table, const std::string& key,
-                                  QuantityKind kind, bool allow_range,
-                                  std::optional<std::vector<double>> fallback) {
-  r.allow(key);
-  const toml::node* node = table.get(key);
-  if (node == nullptr) {
-    if (fallback) return *fallback;
-    r.fail(key, "missing required key");
-  }
+/// { from, to, count }: count values evenly spaced, both ends included.
+std::vector<double> quantity_range(DeclaredReader& r, const toml::table& range,
+                                   const std::string& key) {
+  DeclaredReader rr = section_reader(range, r.file(), r.path_of(key));
+  const double from = rr.quantity("from");
+  const double to = rr.quantity("to");
+  const long long count = rr.integer("count");
+  if (count == 1 && to != from) rr.fail("count", "count = 1 needs from == to");
   std::vector<double> values;
-  if (const auto* array = node->as_array()) {
-    if (array->empty()) r.fail(key, "needs at least one value");
-    for (std::size_t i = 0; i < array->size(); ++i)
-      values.push_back(list_element(r, key, *array->get(i), i, kind));
-  } else if (const auto* range = node->as_table(); range != nullptr && allow_range) {
-    TableReader rr(*range, r.file(), r.path_of(key));
-    const double from = rr.quantity("from", kind);
-    const double to = rr.quantity("to", kind);
-    const long long count = rr.integer("count");
-    rr.finish();
-    if (count < 1 || count > 10000) rr.fail("count", "must be in [1, 10000]");
-    if (count == 1 && to != from) rr.fail("count", "count = 1 needs from == to");
-    for (long long i = 0; i < count; ++i) {
-      values.push_back(count == 1 ? from
-                                  : from + (to - from) * static_cast<double>(i) /
-                                               static_cast<double>(count - 1));
-    }
-  } else {
-    r.fail(key, allow_range ? "expected a list of quantities or a range { from, to, count }"
-                            : "expected a list of quantities such as [\"2 mm\", \"3 mm\"]");
-  }
-  std::set<double> seen;
-  for (double v : values) {
-    if (!seen.insert(v).second) r.fail(key, "lists a value twice");
+  for (long long i = 0; i < count; ++i) {
+    values.push_back(count == 1 ? from
+                                : from + (to - from) * static_cast<double>(i) /
+                                             static_cast<double>(count - 1));
   }
   return values;
 }
 
-std::vector<std::string> string_list(TableReader& r, const toml::table& table,
+/// A declared quantity list ["2 km/s", ...] (type "quantity list or table": also a range
+/// {from, to, count}); every value distinct and in the declared range.
+std::vector<double> quantity_list(DeclaredReader& r, const toml::table& table,
+                                  const std::string& key) {
+  const core::KeyDeclaration& declaration = r.declaration(key);
+  const bool list_only = declaration.type == "quantity list";
+  if (!list_only) (void)r.declared(key, "quantity list or table");
+  const toml::node* node = table.get(key);
+  std::vector<double> values;
+  if (node == nullptr) {
+    if (declaration.default_value.empty()) r.fail(key, "missing required key");
+    const toml::table fallback = toml::parse("v = " + declaration.default_value);
+    const toml::array& defaults = *fallback["v"].as_array();
+    for (std::size_t i = 0; i < defaults.size(); ++i) {
+      values.push_back(list_element(r, key, *defaults.get(i), i, declaration.kind));
+    }
+    return values;
+  }
+  if (const auto* array = node->as_array()) {
+    if (array->empty()) r.fail(key, "needs at least one value");
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      values.push_back(list_element(r, key, *array->get(i), i, declaration.kind));
+    }
+  } else if (const auto* range = node->as_table(); range != nullptr && !list_only) {
+    values = quantity_range(r, *range, key);
+  } else {
+    r.fail(key, list_only ? "expected a list of quantities such as [\"2 mm\", \"3 mm\"]"
+                          : "expected a list of quantities or a range { from, to, count }");
+  }
+  std::set<double> seen;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!seen.insert(values[i]).second) r.fail(key, "lists a value twice");
+    if (!core::parse_range(declaration).contains(values[i])) {
+      r.fail(key, fmt::format("element {} {}", i + 1, core::range_reason(declaration)));
+    }
+  }
+  return values;
+}
+
+std::vector<std::string> string_list(DeclaredReader& r, const toml::table& table,
                                      const std::string& key) {
-  r.allow(key);
+  (void)r.declared(key, "string list");
   const toml::node* node = table.get(key);
   if (node == nullptr) return {};
   const auto* array = node->as_array();
-  if (array == nullptr)
+  if (array == nullptr) {
     r.fail(key, "expected a list of strings such as [\"case.end_time=\\\"20 us\\\"\"]");
+  }
   std::vector<std::string> out;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto* s = array->get(i)->as_string();
     if (s == nullptr) r.fail(key, fmt::format("element {} is not a string", i + 1));
-    if (s->get().find('=') == std::string::npos)
+    if (s->get().find('=') == std::string::npos) {
       r.fail(key, fmt::format("element {} is not KEY=VALUE", i + 1));
+    }
     out.push_back(s->get());
   }
   return out;
 }
 
-/// "13.78 kg/m^2" or "1.378 g/cm^2" (geometry's units have no areal density kind).
-double areal_density(TableReader& r, const toml::table& table, const std::string& key) {
+/// "13.78 kg/m^2" or "1.378 g/cm^2" (the unit kinds have no areal density).
+double areal_density(DeclaredReader& r, const toml::table& table, const std::string& key) {
+  (void)r.declared(key, "areal density");
   const auto* s = table.get(key)->as_string();
   if (s == nullptr) r.fail(key, "expected an areal density such as \"1.378 g/cm^2\"");
   std::istringstream in(s->get());
@@ -120,18 +154,342 @@ double areal_density(TableReader& r, const toml::table& table, const std::string
   } else {
     r.fail(key, "unknown unit '" + unit + "' for an areal density; use kg/m^2 or g/cm^2");
   }
-  if (!(si > 0)) r.fail(key, "must be > 0");
+  r.check_range(key, si);
   return si;
 }
 
-std::optional<double> optional_quantity(TableReader& r, const std::string& key, QuantityKind kind) {
-  if (!r.has(key)) {
-    r.allow(key);
-    return std::nullopt;
+std::optional<double> optional_quantity(DeclaredReader& r, const std::string& key) {
+  if (!r.has(key)) return std::nullopt;
+  return r.quantity(key);
+}
+
+std::optional<long long> optional_integer(DeclaredReader& r, const std::string& key) {
+  if (!r.has(key)) return std::nullopt;
+  return r.integer(key);
+}
+
+// ---- [study] ---------------------------------------------------------------------------------
+
+void read_sweep(DeclaredReader& r, const toml::table& study, StudyDefinition& s) {
+  s.name = r.string("name");
+  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) {
+    r.fail("name", "must be a non-empty name without '/'");
   }
-  const double v = r.quantity(key, kind);
-  r.require_positive(key, v);
-  return v;
+  const std::string case_path = r.string("case");
+  s.case_file = (fs::absolute(r.file()).parent_path() / case_path).lexically_normal();
+  s.mode = r.string("mode") == "grid" ? StudyMode::grid : StudyMode::bisection;
+  s.velocities_m_s = quantity_list(r, study, "velocities");
+  s.angles_rad = quantity_list(r, study, "angles");
+  r.reject_unless("diameters", s.mode == StudyMode::grid,
+                  "mode = \"grid\" (bisection chooses its diameters)");
+  if (s.mode == StudyMode::grid) {
+    s.diameters_m = quantity_list(r, study, "diameters");
+    for (double& d : s.diameters_m) d = round_diameter(d);
+  }
+  if (const auto workers = optional_integer(r, "workers")) s.workers = static_cast<int>(*workers);
+  s.case_overrides = string_list(r, study, "case_set");
+}
+
+// [study.resolution], read before the base case: the spacing rule affects the case check.
+void read_resolution(const toml::table& table, const fs::path& file, StudyDefinition& s) {
+  DeclaredReader r = section_reader(table, file, "study.resolution");
+  const bool per_projectile = r.string("rule") == "particles_across_projectile";
+  r.reject_unless("particles_across_projectile", per_projectile,
+                  "rule = \"particles_across_projectile\"");
+  if (per_projectile) {
+    s.resolution = ResolutionRule::particles_across_projectile;
+    s.particles_across_projectile = static_cast<int>(r.integer("particles_across_projectile"));
+  }
+}
+
+void read_timing(const toml::table& table, const fs::path& file, StudyDefinition& s) {
+  DeclaredReader r = section_reader(table, file, "study.timing");
+  const bool transit = r.string("rule") == "transit";
+  for (const char* key : {"transit_factor", "after_arrival"}) {
+    r.reject_unless(key, transit, "rule = \"transit\"");
+  }
+  if (transit) {
+    s.timing = TimingRule::transit;
+    s.transit_factor = r.number("transit_factor");
+    s.after_arrival_s = r.quantity("after_arrival");
+  }
+}
+
+struct DiameterLimits {
+  std::optional<double> min, max;
+};
+
+DiameterLimits read_bisection(const toml::table& table, const fs::path& file, StudyDefinition& s) {
+  DeclaredReader r = section_reader(table, file, "study.bisection");
+  SearchSettings& ss = s.search;
+  ss.relative_tolerance = r.number("relative_tolerance");
+  ss.lower_factor = r.number("lower_factor");
+  ss.upper_factor = r.number("upper_factor", /*check_range=*/false);
+  if (!(ss.upper_factor > ss.lower_factor)) r.fail("upper_factor", "must be > lower_factor");
+  ss.widening_factor = r.number("widening_factor");
+  ss.max_runs = static_cast<int>(r.integer("max_runs"));
+  if (const auto n = optional_integer(r, "diameters_per_round")) {
+    ss.diameters_per_round = static_cast<int>(*n);
+    s.diameters_per_round_given = true;
+  }
+  DiameterLimits limits{optional_quantity(r, "min_diameter"), optional_quantity(r, "max_diameter")};
+  if (limits.min && limits.max && !(*limits.max > *limits.min)) {
+    r.fail("max_diameter", "must be > min_diameter");
+  }
+  return limits;
+}
+
+void read_base_case(DeclaredReader& r, const DiameterLimits& limits, StudyDefinition& s) {
+  try {
+    s.base_case = core::read_case(s.case_file, s.case_overrides);
+  } catch (const InputError& e) {
+    r.fail("case", std::string("base case: ") + e.what());
+  }
+  if (s.base_case.layers.empty()) r.fail("case", "the base case has no layers");
+  s.transit_length_m = s.base_case.projectile.standoff_m + s.base_case.layers.back().rear_m();
+  if (limits.min) {
+    s.search.min_diameter_m = *limits.min;
+  } else if (s.resolution == ResolutionRule::fixed) {
+    s.search.min_diameter_m = 4.0 * s.base_case.spacing_m;
+  }
+  if (limits.max) s.search.max_diameter_m = *limits.max;
+}
+
+// Without [study.ble]: the overlay's shield summary from the base case.
+void read_shield_from_case(DeclaredReader& r, StudyDefinition& s) {
+  const auto& layers = s.base_case.layers;
+  try {
+    const fs::path& mats = s.base_case.materials_dir;
+    const auto density = [&](const std::string& material) {
+      return core::material_density(mats, material);
+    };
+    s.projectile_density_kg_m3 = density(s.base_case.projectile.material);
+    s.shield.projectile_density_kg_m3 = s.projectile_density_kg_m3;
+    if (layers.size() >= 2) {
+      s.shield.bumper_thickness_m = layers.front().thickness_m;
+      s.shield.bumper_density_kg_m3 = density(layers.front().material);
+      s.shield.standoff_m = layers.back().front_m - layers.front().rear_m();
+      s.shield.rear_wall_thickness_m = layers.back().thickness_m;
+      s.shield.rear_wall_density_kg_m3 = density(layers.back().material);
+      for (std::size_t i = 1; i + 1 < layers.size(); ++i) {
+        s.shield.intermediate_areal_density_kg_m2 +=
+            layers[i].thickness_m * density(layers[i].material);
+      }
+    }
+  } catch (const InputError& e) {
+    r.fail("case", std::string("base case: ") + e.what());
+  }
+}
+
+// ---- [study.ble] -------------------------------------------------------------------------------
+
+// What [study.ble] gives; the rest comes from the base case.
+struct BleGiven {
+  std::string model;
+  double yield = 0;
+  std::optional<double> projectile_density, bumper_thickness, bumper_density, standoff,
+      rear_wall_thickness, rear_wall_density, areal_density;
+  double k_h = 0;
+};
+
+BleGiven read_ble_given(DeclaredReader& r, const toml::table& table) {
+  BleGiven g;
+  g.model = r.string("model");
+  g.yield = r.quantity("rear_wall_yield");
+  g.projectile_density = optional_quantity(r, "projectile_density");
+  g.bumper_thickness = optional_quantity(r, "bumper_thickness");
+  g.bumper_density = optional_quantity(r, "bumper_density");
+  g.standoff = optional_quantity(r, "standoff");
+  g.rear_wall_thickness = optional_quantity(r, "rear_wall_thickness");
+  g.rear_wall_density = optional_quantity(r, "rear_wall_density");
+  const bool stuffed = g.model == "stuffed_whipple";
+  r.reject_unless("areal_density", stuffed, "model = \"stuffed_whipple\"");
+  r.reject_unless("k_h", stuffed, "model = \"stuffed_whipple\"");
+  if (r.has("areal_density")) g.areal_density = areal_density(r, table, "areal_density");
+  g.k_h = r.number("k_h");
+  return g;
+}
+
+// The front layers (all but the last) as one bumper: thickness summed, mass per area, and
+// the mass per area of the layers between the first and the last.
+struct FrontLayers {
+  double thickness = 0, mass = 0, intermediate_mass = 0;
+};
+
+double layer_density(DeclaredReader& r, const std::string& key, const StudyDefinition& s,
+                     const std::string& material) {
+  try {
+    return core::material_density(s.base_case.materials_dir, material);
+  } catch (const InputError& e) {
+    r.fail(key, std::string("not given, and the base case's material has none: ") + e.what());
+  }
+}
+
+FrontLayers front_layers(DeclaredReader& r, const StudyDefinition& s) {
+  FrontLayers front;
+  const auto& layers = s.base_case.layers;
+  for (std::size_t i = 0; i + 1 < layers.size(); ++i) {
+    const double rho =
+        layer_density(r, i == 0 ? "bumper_density" : "areal_density", s, layers[i].material);
+    front.thickness += layers[i].thickness_m;
+    front.mass += layers[i].thickness_m * rho;
+    if (i > 0) front.intermediate_mass += layers[i].thickness_m * rho;
+  }
+  return front;
+}
+
+// The shield the BLE sees: given values, else the base case's layers and materials.
+void resolve_ble_shield(DeclaredReader& r, const BleGiven& g, const FrontLayers& front,
+                        StudyDefinition& s) {
+  const auto& layers = s.base_case.layers;
+  const auto& first = layers.front();
+  const auto& last = layers.back();
+  s.projectile_density_kg_m3 =
+      g.projectile_density
+          ? *g.projectile_density
+          : layer_density(r, "projectile_density", s, s.base_case.projectile.material);
+  ShieldSummary& sh = s.shield;
+  sh.rear_wall_thickness_m = g.rear_wall_thickness ? *g.rear_wall_thickness : last.thickness_m;
+  sh.rear_wall_density_kg_m3 = g.rear_wall_density
+                                   ? *g.rear_wall_density
+                                   : layer_density(r, "rear_wall_density", s, last.material);
+  sh.rear_wall_yield_pa = g.yield;
+  sh.standoff_m =
+      g.standoff ? *g.standoff : (layers.size() >= 2 ? last.front_m - first.rear_m() : 0.0);
+  sh.projectile_density_kg_m3 = s.projectile_density_kg_m3;
+  sh.intermediate_areal_density_kg_m2 = front.intermediate_mass;
+  sh.bumper_thickness_m = g.bumper_thickness ? *g.bumper_thickness : first.thickness_m;
+  sh.bumper_density_kg_m3 =
+      g.bumper_density
+          ? *g.bumper_density
+          : (layers.size() >= 2 ? layer_density(r, "bumper_density", s, first.material) : 0.0);
+}
+
+// A BLE needs a bumper and a rear wall: from the base case or given.
+void check_ble_layers(DeclaredReader& r, const BleGiven& g, const StudyDefinition& s) {
+  const std::size_t n = s.base_case.layers.size();
+  const bool needs_layers =
+      !(g.bumper_thickness && g.bumper_density && g.standoff && g.rear_wall_thickness);
+  if (n < 2 && needs_layers) {
+    r.fail("model",
+           "the base case has one layer; a BLE needs a bumper and a rear wall (or give "
+           "bumper_thickness, bumper_density, standoff and rear_wall_thickness)");
+  }
+  if (g.model == "whipple" && n != 2 && needs_layers) {
+    r.fail("model", fmt::format("the base case has {} layers; whipple takes a bumper and a rear "
+                                "wall (use stuffed_whipple or triple_wall, or give the shield's "
+                                "values here)",
+                                n));
+  }
+}
+
+BleModel make_ble(const BleGiven& g, const FrontLayers& front, const ShieldSummary& sh) {
+  if (g.model == "whipple") {
+    WhippleShield w;
+    w.bumper_thickness_m = sh.bumper_thickness_m;
+    w.bumper_density_kg_m3 = sh.bumper_density_kg_m3;
+    w.standoff_m = sh.standoff_m;
+    w.rear_wall_thickness_m = sh.rear_wall_thickness_m;
+    w.rear_wall_yield_pa = g.yield;
+    return w;
+  }
+  if (g.model == "stuffed_whipple") {
+    StuffedWhippleShield st;
+    st.areal_density_kg_m2 = g.areal_density ? *g.areal_density : front.mass;
+    st.standoff_m = sh.standoff_m;
+    st.rear_wall_thickness_m = sh.rear_wall_thickness_m;
+    st.rear_wall_density_kg_m3 = sh.rear_wall_density_kg_m3;
+    st.rear_wall_yield_pa = g.yield;
+    st.k_h = g.k_h;
+    return st;
+  }
+  TripleWallShield t;
+  t.bumper_thickness_m = g.bumper_thickness ? *g.bumper_thickness : front.thickness;
+  t.bumper_density_kg_m3 = g.bumper_density
+                               ? *g.bumper_density
+                               : (front.thickness > 0 ? front.mass / front.thickness : 0.0);
+  t.standoff_m = sh.standoff_m;
+  t.rear_wall_thickness_m = sh.rear_wall_thickness_m;
+  t.rear_wall_density_kg_m3 = sh.rear_wall_density_kg_m3;
+  t.rear_wall_yield_pa = g.yield;
+  return t;
+}
+
+void read_ble(const toml::table& table, const fs::path& file, StudyDefinition& s) {
+  s.has_ble = true;
+  DeclaredReader r = section_reader(table, file, "study.ble");
+  const BleGiven given = read_ble_given(r, table);
+  check_ble_layers(r, given, s);
+  const FrontLayers front = front_layers(r, s);
+  resolve_ble_shield(r, given, front, s);
+  s.ble = make_ble(given, front, s.shield);
+  if (!(s.shield.standoff_m > 0)) {
+    r.fail("model", "the shield's standoff (first layer's rear face to the rear wall) must be > 0");
+  }
+  // Every (v, θ) must have a BLE estimate.
+  for (double v : s.velocities_m_s) {
+    for (double a : s.angles_rad) {
+      try {
+        (void)s.ble_diameter(v, a);
+      } catch (const std::invalid_argument& e) {
+        r.fail("model", e.what());
+      }
+    }
+  }
+}
+
+// ---- [study.overlay] ---------------------------------------------------------------------------
+
+OverlaySettings read_overlay(const toml::table& table, const fs::path& file) {
+  DeclaredReader r = section_reader(table, file, "study.overlay");
+  OverlaySettings o;
+  o.csv = (fs::absolute(file).parent_path() / r.string("csv")).lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(o.csv, ec)) r.fail("csv", "no such file: " + o.csv.string());
+  o.thickness_tolerance = r.number("thickness_tolerance");
+  o.density_tolerance = r.number("density_tolerance");
+  o.standoff_tolerance = r.number("standoff_tolerance");
+  o.areal_density_tolerance = r.number("areal_density_tolerance");
+  o.velocity_tolerance = r.number("velocity_tolerance");
+  o.diameter_tolerance = r.number("diameter_tolerance");
+  o.angle_tolerance_rad = r.quantity("angle_tolerance");
+  return o;
+}
+
+// ---- The whole file
+// ------------------------------------------------------------------------------
+
+// An override into an optional section the file leaves out (--set study.timing.rule=transit)
+// needs the section: add it empty, as the case reader does.
+void add_optional_sections(toml::table& root, const std::vector<std::string>& overrides) {
+  auto* study = root["study"].as_table();
+  if (study == nullptr) return;
+  for (const core::KeyDeclaration* section : study_keys().in_section("study")) {
+    if (section->type != "table" || section->default_value != "{}") continue;
+    const std::string name = core::leaf_of(section->path);
+    for (const auto& o : overrides) {
+      if (o.starts_with(section->path + ".") && !study->contains(name)) {
+        study->insert(name, toml::table{});
+      }
+    }
+  }
+}
+
+// Every (v, θ) must make a valid case (e.g. axisymmetric runs take normal impact only).
+void check_every_point(DeclaredReader& r, const StudyDefinition& s) {
+  for (double v : s.velocities_m_s) {
+    for (double a : s.angles_rad) {
+      const double d =
+          s.mode == StudyMode::grid ? s.diameters_m.front() : round_diameter(s.ble_diameter(v, a));
+      try {
+        (void)core::read_case(s.case_file, s.case_overrides_for(d, v, a));
+      } catch (const InputError& e) {
+        r.fail(a != 0.0 ? "angles" : "velocities",
+               fmt::format("the case at {} m/s, {} deg: {}", v, a * 180.0 / std::numbers::pi,
+                           e.what()));
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -188,17 +546,7 @@ std::string StudyDefinition::sweep_definition() const {
 
 StudyDefinition read_study(const fs::path& file, const std::vector<std::string>& overrides) {
   toml::table root = core::parse_toml_file(file);
-  // An override into an optional section the file leaves out (--set study.timing.rule=transit)
-  // needs the section: add it empty, as the case reader does.
-  for (const auto& o : overrides) {
-    for (const char* section : {"bisection", "resolution", "timing", "overlay"}) {
-      const std::string prefix = std::string("study.") + section + ".";
-      if (o.starts_with(prefix) && root["study"].is_table() &&
-          !root["study"].as_table()->contains(section)) {
-        root["study"].as_table()->insert(section, toml::table{});
-      }
-    }
-  }
+  add_optional_sections(root, overrides);
   for (const auto& o : overrides) core::apply_override(root, o, file);
 
   StudyDefinition s;
@@ -207,318 +555,30 @@ StudyDefinition read_study(const fs::path& file, const std::vector<std::string>&
   resolved << root << '\n';
   s.resolved_toml = resolved.str();
 
-  TableReader top(root, file, "");
-  const toml::table& study = *top.table("study", true);
-  top.finish();
-
-  TableReader r(study, file, "study");
-  s.name = r.string("name");
-  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos)
-    r.fail("name", "must be a non-empty name without '/'");
-  const std::string case_path = r.string("case");
-  s.case_file = (fs::absolute(file).parent_path() / case_path).lexically_normal();
-  s.mode = r.choice("mode", {"bisection", "grid"}, "bisection") == "grid" ? StudyMode::grid
-                                                                          : StudyMode::bisection;
-  s.velocities_m_s =
-      quantity_list(r, study, "velocities", QuantityKind::velocity, true, std::nullopt);
-  for (double v : s.velocities_m_s) {
-    if (!(v > 0)) r.fail("velocities", "every velocity must be > 0");
-  }
-  s.angles_rad =
-      quantity_list(r, study, "angles", QuantityKind::angle, false, std::vector<double>{0.0});
-  for (double a : s.angles_rad) {
-    if (!(a >= 0 && a < std::numbers::pi / 2))
-      r.fail("angles", "every angle must be in [0 deg, 90 deg)");
-  }
-  if (s.mode == StudyMode::grid) {
-    s.diameters_m = quantity_list(r, study, "diameters", QuantityKind::length, false, std::nullopt);
-    for (double& d : s.diameters_m) {
-      if (!(d > 0)) r.fail("diameters", "every diameter must be > 0");
-      d = round_diameter(d);
-    }
-  } else if (r.has("diameters")) {
-    r.fail("diameters", "only with mode = \"grid\" (bisection chooses its diameters)");
-  }
-  if (r.has("workers")) {
-    const long long w = r.integer("workers");
-    if (w < 1 || w > 4096) r.fail("workers", "must be in [1, 4096]");
-    s.workers = static_cast<int>(w);
+  DeclaredReader top(study_keys(), root, file, "", "");
+  const toml::table& study = *top.table("study");
+  DeclaredReader r = section_reader(study, file, "study");
+  read_sweep(r, study, s);
+  if (const toml::table* t = r.table("resolution")) read_resolution(*t, file, s);
+  if (const toml::table* t = r.table("timing")) read_timing(*t, file, s);
+  r.reject_unless("bisection", s.mode == StudyMode::bisection, "mode = \"bisection\"");
+  DiameterLimits limits;
+  if (const toml::table* t = r.table("bisection")) limits = read_bisection(*t, file, s);
+  read_base_case(r, limits, s);
+  // [study.ble]: required for bisection; optional for a grid, which then has no BLE column.
+  if (const toml::table* t = r.table("ble", s.mode == StudyMode::bisection)) {
+    read_ble(*t, file, s);
   } else {
-    r.allow("workers");
+    read_shield_from_case(r, s);
   }
-  s.case_overrides = string_list(r, study, "case_set");
-
-  // [study.resolution] (read before the base case: the spacing rule affects the case check)
-  std::optional<double> min_d, max_d;
-  if (const toml::table* res = r.table("resolution")) {
-    TableReader rr(*res, file, "study.resolution");
-    const std::string rule = rr.choice("rule", {"fixed", "particles_across_projectile"}, "fixed");
-    if (rule == "particles_across_projectile") {
-      s.resolution = ResolutionRule::particles_across_projectile;
-      const long long n = rr.integer("particles_across_projectile");
-      if (n < 4 || n > 1000) rr.fail("particles_across_projectile", "must be in [4, 1000]");
-      s.particles_across_projectile = static_cast<int>(n);
-    } else if (rr.has("particles_across_projectile")) {
-      rr.fail("particles_across_projectile", "only with rule = \"particles_across_projectile\"");
-    }
-    rr.finish();
-  }
-
-  // [study.timing]
-  if (const toml::table* tim = r.table("timing")) {
-    TableReader tr(*tim, file, "study.timing");
-    const std::string rule = tr.choice("rule", {"case", "transit"}, "case");
-    if (rule == "transit") {
-      s.timing = TimingRule::transit;
-      s.transit_factor = tr.number("transit_factor", s.transit_factor);
-      tr.require_range("transit_factor", s.transit_factor, 0.5, 20.0);
-      s.after_arrival_s = tr.quantity("after_arrival", QuantityKind::time, s.after_arrival_s);
-      tr.require_non_negative("after_arrival", s.after_arrival_s);
-    } else {
-      for (const char* k : {"transit_factor", "after_arrival"}) {
-        if (tr.has(k)) tr.fail(k, "only with rule = \"transit\"");
-      }
-    }
-    tr.finish();
-  }
-
-  // [study.bisection]
-  if (const toml::table* bis = r.table("bisection")) {
-    if (s.mode == StudyMode::grid) r.fail("bisection", "only with mode = \"bisection\"");
-    TableReader br(*bis, file, "study.bisection");
-    SearchSettings& ss = s.search;
-    ss.relative_tolerance = br.number("relative_tolerance", ss.relative_tolerance);
-    br.require_range("relative_tolerance", ss.relative_tolerance, 1e-4, 1.0);
-    ss.lower_factor = br.number("lower_factor", ss.lower_factor);
-    br.require_positive("lower_factor", ss.lower_factor);
-    ss.upper_factor = br.number("upper_factor", ss.upper_factor);
-    if (!(ss.upper_factor > ss.lower_factor)) br.fail("upper_factor", "must be > lower_factor");
-    ss.widening_factor = br.number("widening_factor", ss.widening_factor);
-    if (!(ss.widening_factor > 1.0)) br.fail("widening_factor", "must be > 1");
-    const long long max_runs = br.integer("max_runs", ss.max_runs);
-    if (max_runs < 1 || max_runs > 100000) br.fail("max_runs", "must be in [1, 100000]");
-    ss.max_runs = static_cast<int>(max_runs);
-    if (br.has("diameters_per_round")) {
-      const long long n = br.integer("diameters_per_round");
-      if (n < 1 || n > 4096) br.fail("diameters_per_round", "must be in [1, 4096]");
-      ss.diameters_per_round = static_cast<int>(n);
-      s.diameters_per_round_given = true;
-    } else {
-      br.allow("diameters_per_round");
-    }
-    min_d = optional_quantity(br, "min_diameter", QuantityKind::length);
-    max_d = optional_quantity(br, "max_diameter", QuantityKind::length);
-    if (min_d && max_d && !(*max_d > *min_d)) br.fail("max_diameter", "must be > min_diameter");
-    br.finish();
-  }
-
-  // The base case, with case_set.
-  try {
-    s.base_case = core::read_case(s.case_file, s.case_overrides);
-  } catch (const InputError& e) {
-    r.fail("case", std::string("base case: ") + e.what());
-  }
-  if (s.base_case.layers.empty()) r.fail("case", "the base case has no layers");
-  s.transit_length_m = s.base_case.projectile.standoff_m + s.base_case.layers.back().rear_m();
-  if (min_d)
-    s.search.min_diameter_m = *min_d;
-  else if (s.resolution == ResolutionRule::fixed)
-    s.search.min_diameter_m = 4.0 * s.base_case.spacing_m;
-  if (max_d) s.search.max_diameter_m = *max_d;
-
-  // [study.ble] (required for bisection; optional for a grid, which then has no BLE column)
-  const toml::table* ble_table = r.table("ble", s.mode == StudyMode::bisection);
-  if (ble_table == nullptr) {
-    const auto& layers = s.base_case.layers;
-    try {
-      const fs::path& mats = s.base_case.materials_dir;
-      s.projectile_density_kg_m3 = core::material_density(mats, s.base_case.projectile.material);
-      s.shield.projectile_density_kg_m3 = s.projectile_density_kg_m3;
-      if (layers.size() >= 2) {
-        s.shield.bumper_thickness_m = layers.front().thickness_m;
-        s.shield.bumper_density_kg_m3 = core::material_density(mats, layers.front().material);
-        s.shield.standoff_m = layers.back().front_m - layers.front().rear_m();
-        s.shield.rear_wall_thickness_m = layers.back().thickness_m;
-        s.shield.rear_wall_density_kg_m3 = core::material_density(mats, layers.back().material);
-        for (std::size_t i = 1; i + 1 < layers.size(); ++i) {
-          s.shield.intermediate_areal_density_kg_m2 +=
-              layers[i].thickness_m * core::material_density(mats, layers[i].material);
-        }
-      }
-    } catch (const InputError& e) {
-      r.fail("case", std::string("base case: ") + e.what());
-    }
-  } else {
-    s.has_ble = true;
-    TableReader br(*ble_table, file, "study.ble");
-    const std::string model = br.choice("model", {"whipple", "stuffed_whipple", "triple_wall"});
-    const double yield = br.quantity("rear_wall_yield", QuantityKind::pressure);
-    br.require_positive("rear_wall_yield", yield);
-    const auto& layers = s.base_case.layers;
-    const auto& first = layers.front();
-    const auto& last = layers.back();
-    const fs::path& mats = s.base_case.materials_dir;
-    auto density_of = [&](const std::string& key, const std::string& material) {
-      try {
-        return core::material_density(mats, material);
-      } catch (const InputError& e) {
-        br.fail(key, std::string("not given, and the base case's material has none: ") + e.what());
-      }
-    };
-    const auto given_rho_p = optional_quantity(br, "projectile_density", QuantityKind::density);
-    const auto given_tb = optional_quantity(br, "bumper_thickness", QuantityKind::length);
-    const auto given_rho_b = optional_quantity(br, "bumper_density", QuantityKind::density);
-    const auto given_s = optional_quantity(br, "standoff", QuantityKind::length);
-    const auto given_tw = optional_quantity(br, "rear_wall_thickness", QuantityKind::length);
-    const auto given_rho_w = optional_quantity(br, "rear_wall_density", QuantityKind::density);
-    std::optional<double> given_ad;
-    br.allow("areal_density");
-    if (br.has("areal_density")) {
-      if (model != "stuffed_whipple")
-        br.fail("areal_density", "only with model = \"stuffed_whipple\"");
-      given_ad = areal_density(br, *ble_table, "areal_density");
-    }
-    double k_h = 0.6;
-    if (br.has("k_h")) {
-      if (model != "stuffed_whipple") br.fail("k_h", "only with model = \"stuffed_whipple\"");
-      k_h = br.number("k_h");
-      br.require_positive("k_h", k_h);
-    } else {
-      br.allow("k_h");
-    }
-    br.finish();
-
-    const bool needs_layers = !(given_tb && given_rho_b && given_s && given_tw);
-    if (layers.size() < 2 && needs_layers) {
-      br.fail("model",
-              "the base case has one layer; a BLE needs a bumper and a rear wall (or give "
-              "bumper_thickness, bumper_density, standoff and rear_wall_thickness)");
-    }
-    if (model == "whipple" && layers.size() != 2 && needs_layers) {
-      br.fail("model",
-              fmt::format("the base case has {} layers; whipple takes a bumper and a rear wall "
-                          "(use stuffed_whipple or triple_wall, or give the shield's values here)",
-                          layers.size()));
-    }
-    s.projectile_density_kg_m3 =
-        given_rho_p ? *given_rho_p
-                    : density_of("projectile_density", s.base_case.projectile.material);
-
-    // Front layers: all but the last.
-    double front_thickness = 0, front_mass = 0, intermediate_mass = 0;
-    for (std::size_t i = 0; i + 1 < layers.size(); ++i) {
-      const double rho =
-          density_of(i == 0 ? "bumper_density" : "areal_density", layers[i].material);
-      front_thickness += layers[i].thickness_m;
-      front_mass += layers[i].thickness_m * rho;
-      if (i > 0) intermediate_mass += layers[i].thickness_m * rho;
-    }
-    const double layer_standoff = layers.size() >= 2 ? last.front_m - first.rear_m() : 0.0;
-    const double tw = given_tw ? *given_tw : last.thickness_m;
-    const double rho_w =
-        given_rho_w ? *given_rho_w : density_of("rear_wall_density", last.material);
-    const double standoff = given_s ? *given_s : layer_standoff;
-    const double rho_first =
-        layers.size() >= 2 ? density_of("bumper_density", first.material) : 0.0;
-
-    ShieldSummary& sh = s.shield;
-    sh.rear_wall_thickness_m = tw;
-    sh.rear_wall_density_kg_m3 = rho_w;
-    sh.rear_wall_yield_pa = yield;
-    sh.standoff_m = standoff;
-    sh.projectile_density_kg_m3 = s.projectile_density_kg_m3;
-    sh.intermediate_areal_density_kg_m2 = intermediate_mass;
-    sh.bumper_thickness_m = given_tb ? *given_tb : first.thickness_m;
-    sh.bumper_density_kg_m3 = given_rho_b ? *given_rho_b : rho_first;
-
-    if (model == "whipple") {
-      WhippleShield w;
-      w.bumper_thickness_m = sh.bumper_thickness_m;
-      w.bumper_density_kg_m3 = sh.bumper_density_kg_m3;
-      w.standoff_m = standoff;
-      w.rear_wall_thickness_m = tw;
-      w.rear_wall_yield_pa = yield;
-      s.ble = w;
-    } else if (model == "stuffed_whipple") {
-      StuffedWhippleShield st;
-      st.areal_density_kg_m2 = given_ad ? *given_ad : front_mass;
-      st.standoff_m = standoff;
-      st.rear_wall_thickness_m = tw;
-      st.rear_wall_density_kg_m3 = rho_w;
-      st.rear_wall_yield_pa = yield;
-      st.k_h = k_h;
-      s.ble = st;
-    } else {
-      TripleWallShield t;
-      t.bumper_thickness_m = given_tb ? *given_tb : front_thickness;
-      t.bumper_density_kg_m3 =
-          given_rho_b ? *given_rho_b : (front_thickness > 0 ? front_mass / front_thickness : 0.0);
-      t.standoff_m = standoff;
-      t.rear_wall_thickness_m = tw;
-      t.rear_wall_density_kg_m3 = rho_w;
-      t.rear_wall_yield_pa = yield;
-      s.ble = t;
-    }
-    if (!(standoff > 0))
-      br.fail("model",
-              "the shield's standoff (first layer's rear face to the rear wall) must be > 0");
-    // Every (v, θ) must have a BLE estimate.
-    for (double v : s.velocities_m_s) {
-      for (double a : s.angles_rad) {
-        try {
-          (void)s.ble_diameter(v, a);
-        } catch (const std::invalid_argument& e) {
-          br.fail("model", e.what());
-        }
-      }
-    }
-  }
-
-  // [study.overlay]
-  if (const toml::table* ov = r.table("overlay")) {
-    if (s.base_case.layers.size() < 2)
+  if (const toml::table* t = r.table("overlay")) {
+    if (s.base_case.layers.size() < 2) {
       r.fail("overlay", "needs a base case with a bumper and a rear wall");
-    TableReader orr(*ov, file, "study.overlay");
-    OverlaySettings o;
-    o.csv = (fs::absolute(file).parent_path() / orr.string("csv")).lexically_normal();
-    std::error_code ec;
-    if (!fs::is_regular_file(o.csv, ec)) orr.fail("csv", "no such file: " + o.csv.string());
-    auto fraction = [&](const char* key, double def) {
-      const double v = orr.number(key, def);
-      orr.require_range(key, v, 0.0, 10.0);
-      return v;
-    };
-    o.thickness_tolerance = fraction("thickness_tolerance", o.thickness_tolerance);
-    o.density_tolerance = fraction("density_tolerance", o.density_tolerance);
-    o.standoff_tolerance = fraction("standoff_tolerance", o.standoff_tolerance);
-    o.areal_density_tolerance = fraction("areal_density_tolerance", o.areal_density_tolerance);
-    o.velocity_tolerance = fraction("velocity_tolerance", o.velocity_tolerance);
-    o.diameter_tolerance = fraction("diameter_tolerance", o.diameter_tolerance);
-    o.angle_tolerance_rad =
-        orr.quantity("angle_tolerance", QuantityKind::angle, o.angle_tolerance_rad);
-    orr.require_non_negative("angle_tolerance", o.angle_tolerance_rad);
-    orr.finish();
-    s.overlay = o;
-  }
-  r.finish();
-
-  // Workers and rounds.
-  if (!s.diameters_per_round_given) s.search.diameters_per_round = s.workers.value_or(1);
-
-  // Every (v, θ) must make a valid case (e.g. axisymmetric runs take normal impact only).
-  for (double v : s.velocities_m_s) {
-    for (double a : s.angles_rad) {
-      const double d =
-          s.mode == StudyMode::grid ? s.diameters_m.front() : round_diameter(s.ble_diameter(v, a));
-      try {
-        (void)core::read_case(s.case_file, s.case_overrides_for(d, v, a));
-      } catch (const InputError& e) {
-        r.fail(a != 0.0 ? "angles" : "velocities",
-               fmt::format("the case at {} m/s, {} deg: {}", v, a * 180.0 / std::numbers::pi,
-                           e.what()));
-      }
     }
+    s.overlay = read_overlay(*t, file);
   }
+  if (!s.diameters_per_round_given) s.search.diameters_per_round = s.workers.value_or(1);
+  check_every_point(r, s);
   return s;
 }
 

@@ -1,58 +1,29 @@
 #pragma once
 // Study files: a base case and a sweep, read strictly (unknown keys are errors naming the file,
-// the line, the key and the value) by core::TableReader. Schema (SI after reading):
+// the line, the key and the value). Every key is declared once in study_keys()
+// (studies/study_keys.cpp) with its unit kind, default, range and description; the reader takes
+// them from there and docs/study-reference.md, generated from the same declarations, lists them.
+// A study file (SI after reading):
 //
 //   [study]
 //   name = "whipple-c93"
 //   case = "../../cases/whipple-c93.toml"   # base case, relative to the study file
 //   mode = "bisection"                      # bisection | grid
 //   velocities = ["2 km/s", "3 km/s"]       # or { from = "2 km/s", to = "7 km/s", count = 6 }
-//   angles = ["0 deg"]                      # default ["0 deg"]
-//   diameters = ["2 mm", "3 mm"]            # grid only (required there)
-//   workers = 2                             # local worker processes (default 1; --workers wins)
+//   angles = ["0 deg"]
+//   workers = 2                             # local worker processes (--workers wins)
 //   case_set = ["case.end_time=\"20 us\""]  # --set overrides applied to every case
 //
-//   [study.bisection]                       # all optional
-//   relative_tolerance = 0.05               # stop when (U - L) <= tol sqrt(L U); [1e-4, 1]
-//   lower_factor = 0.7                      # initial bracket [0.7, 1.4] x the BLE estimate
-//   upper_factor = 1.4
-//   widening_factor = 2.0                   # geometric widening step
-//   max_runs = 30                           # per (velocity, angle)
-//   diameters_per_round = 2                 # default: the worker count
-//   min_diameter = "0.2 mm"                 # widening limits (default 4 x case.spacing with
-//   max_diameter = "50 mm"                  #   rule "fixed", else 0; and no upper limit)
+//   [study.bisection]                       # search settings, all optional
+//   relative_tolerance = 0.05               # stop when (U - L) <= tol sqrt(L U)
 //
-//   [study.resolution]
-//   rule = "fixed"                          # fixed (the case's spacing) |
-//                                           # particles_across_projectile (spacing = d / N)
-//   particles_across_projectile = 16        # N, with the second rule; [4, 1000]
-//
-//   [study.timing]                          # each case's end time (optional)
-//   rule = "case"                           # case (the case's end_time) | transit:
-//   transit_factor = 1.2                    #   end_time = transit_factor * L / (v cos θ)
-//   after_arrival = "10 us"                 #     + after_arrival, L = projectile standoff to
-//                                           #     the rear face of the rear wall
-//
-//   [study.ble]                             # the BLE for the starting bracket and the plot
-//                                           # (required for bisection, optional for a grid)
+//   [study.resolution]                      # spacing per case: fixed | particles_across_projectile
+//   [study.timing]                          # end time per case: case | transit
+//   [study.ble]                             # the BLE: bracket and curve (required for bisection)
 //   model = "whipple"                       # whipple | stuffed_whipple | triple_wall
-//   rear_wall_yield = "57 ksi"              # required (the BLE's quasi-static σ)
-//   k_h = 0.6                               # stuffed_whipple only (0.6 or 0.45)
-//   # Taken from the base case unless given here: projectile_density (projectile material),
-//   # bumper_thickness, bumper_density (first layer; triple_wall: all layers but the last,
-//   # thickness summed, density thickness-weighted), standoff (rear face of the first layer
-//   # to the front face of the last), rear_wall_thickness, rear_wall_density (last layer),
-//   # areal_density (stuffed_whipple: all layers but the last, "13.78 kg/m^2" or "g/cm^2").
-//
+//   rear_wall_yield = "57 ksi"
 //   [study.overlay]                         # test shots to compare with (optional)
-//   csv = "shots.csv"                       # schema of shared/data/stuffed_whipple_tests.csv
-//   thickness_tolerance = 0.15              # relative, bumper and rear-wall thickness
-//   density_tolerance = 0.05                # relative, bumper / rear wall / projectile density
-//   standoff_tolerance = 0.25               # relative
-//   areal_density_tolerance = 0.15          # relative, stuffing + MLI (0 must match 0)
-//   velocity_tolerance = 0.05               # relative, shot vs run / curve point
-//   angle_tolerance = "2 deg"
-//   diameter_tolerance = 0.02               # relative, shot vs run
+//   csv = "shots.csv"
 #include <filesystem>
 #include <optional>
 #include <string>

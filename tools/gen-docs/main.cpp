@@ -1,24 +1,33 @@
 // sphield-gen-docs case-reference > docs/case-reference.md
-// Prints the generated parts of the user guide (docs/) on stdout. The test sphield-tests-docs
-// compares the committed files with this output.
-#include <cstring>
+// sphield-gen-docs study-reference > docs/study-reference.md
+// Prints a generated page of the user guide (docs/) on stdout, written from the key declarations
+// of the readers (core/parameters.hpp). The test sphield-tests-docs compares the committed files
+// with this output. Exit status: 0 done, 2 a bad command line, 1 the output could not be written.
 #include <iostream>
+#include <map>
+#include <string>
 
 #include "core/case_reference.hpp"
+#include "core/cli_main.hpp"
+#include "studies/study_keys.hpp"
 
 int main(int argc, char** argv) {
-  constexpr const char* usage =
-      "usage: sphield-gen-docs case-reference > docs/case-reference.md\n"
-      "Prints the case-file reference of the user guide, generated from the case reader's key "
-      "declarations.\n";
-  if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
-    std::cout << usage;
-    return 0;
-  }
-  if (argc != 2 || std::strcmp(argv[1], "case-reference") != 0) {
-    std::cerr << "error: expected one argument, case-reference (see --help)\n";
-    return 2;
-  }
-  std::cout << sphield::core::case_reference_markdown();
-  return std::cout ? 0 : 1;
+  const std::map<std::string, std::string (*)()> pages = {
+      {"case-reference", &sphield::core::case_reference_markdown},
+      {"study-reference", &sphield::studies::study_reference_markdown},
+  };
+  CLI::App app{
+      "sphield-gen-docs: prints a generated page of the user guide (docs/PAGE.md), written "
+      "from the key declarations of the case, study and material readers.",
+      "sphield-gen-docs"};
+  sphield::core::add_version_flag(app);
+  std::string page;
+  app.add_option("PAGE", page, "case-reference | study-reference")
+      ->required()
+      ->check(CLI::IsMember({"case-reference", "study-reference"}));
+  return sphield::core::run_main(app, argc, argv, [&] {
+    std::cout << pages.at(page)();
+    std::cout.flush();
+    return std::cout ? 0 : 1;
+  });
 }
