@@ -155,6 +155,9 @@ struct Confusion {
   [[nodiscard]] double share_right() const;  // right / total (undecided count as wrong)
 };
 
+/// A test's or the BLE's verdict as validation.csv writes it: "perforated" or "not_perforated".
+[[nodiscard]] std::string verdict_word(bool perforated);
+
 /// The simulated verdict of a finished case as the validation reads it: "perforated",
 /// "not_perforated" or "undecided" (a failed run).
 [[nodiscard]] std::string simulated_verdict(const CaseResult& result);
