@@ -17,8 +17,6 @@ add_library(sphield_studies
   validation.cpp
   validation_output.cpp
   validation_shots.cpp
-  validation_output.cpp
-  validation_shots.cpp
 )
 add_library(sphield::studies ALIAS sphield_studies)
 target_link_libraries(sphield_studies
