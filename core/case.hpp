@@ -63,7 +63,8 @@ struct SolverSettings {
   double neighbour_skin = 0.2;  // fraction of the support radius
   double min_dt_s = 1e-14;      // below this the run stops as unstable
   double initial_temperature_k = 293.0;
-  double heat_conduction = 1.0;  // 1 = on, 0 = off (metals' eq 6-7 conduction)
+  /// Factor on the materials' thermal conductivity (1: theirs, 0: no conduction).
+  double heat_conduction = 1.0;
   /// "auto": each material's own [material].model; "elastic_plastic" / "hydro": every metal
   /// (metal_damage material) runs that simpler model instead (verification, comparisons).
   std::string material_model = "auto";

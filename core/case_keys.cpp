@@ -93,7 +93,9 @@ std::vector<KeyDeclaration> declare_case_keys() {
       {"solver.initial_temperature", Kind::temperature, "quantity", "293 K", "> 0",
        "Initial temperature of every body."},
       {"solver.heat_conduction", none, "number", "1", "[0, 1]",
-       "Heat conduction in the metals' heat equation (1 = on, 0 = off)."},
+       "Factor on every material's thermal conductivity, for the heat conducted between "
+       "particles and its dissipation (seed eqs 6-8): 1 = the material files' values, 0 = no "
+       "conduction (adiabatic), between = a conductivity scaled by it."},
       {"solver.material_model", none, "string", "auto", "auto|elastic_plastic|hydro",
        "auto: each material's own model; else every metal_damage material runs this simpler "
        "model."},

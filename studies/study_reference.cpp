@@ -8,7 +8,7 @@
 namespace sphield::studies {
 namespace {
 
-constexpr std::string_view introduction = R"(# Study-file reference
+constexpr std::string_view introduction = R"md(# Study-file reference
 
 <!-- Generated from sphield::studies::study_keys() (studies/study_keys.cpp) by
      sphield-gen-docs: do not edit by hand. After changing a declaration run
@@ -38,22 +38,22 @@ the search itself is described in `studies/README.md`.
 - *none* in the default column: the key has no default (required, or optional with the
   behaviour the description gives).
 
-)";
+)md";
 
 constexpr std::string_view ble_note =
-    R"(The shield's values a BLE needs are taken from the base case unless given here: the projectile's
+    R"md(The shield's values a BLE needs are taken from the base case unless given here: the projectile's
 density from its material, the bumper from the first layer, the rear wall from the last, the
 standoff from the first layer's rear face to the last layer's front face. `whipple` takes a
 two-layer base case (else give `bumper_thickness`, `bumper_density`, `standoff` and
-`rear_wall_thickness`); every BLE needs at least a bumper and a rear wall (or those four values).)";
+`rear_wall_thickness`); every BLE needs at least a bumper and a rear wall (or those four values).)md";
 
 constexpr std::string_view overlay_note =
-    R"(Test shots (a CSV with the columns of the pyBLOSSUM stuffed-Whipple test database, read by
+    R"md(Test shots (a CSV with the columns of the pyBLOSSUM stuffed-Whipple test database, read by
 `studies/overlay.hpp`) fired at a shield close to the study's are put beside the study's verdict for the same conditions, in `study.json`'s
 `overlay` and in the report (`studies/overlay.hpp`). Tolerances are relative unless they have a
-unit.)";
+unit.)md";
 
-constexpr std::string_view command_line = R"(## Command line
+constexpr std::string_view command_line = R"md(## Command line
 
 ```
 sphield-study STUDY.toml -o STUDY/ [--workers N] [--threads-per-case T] [--set KEY=VALUE]...
@@ -76,7 +76,7 @@ directory that holds another study: another base case, `case_set`, resolution or
 in `STUDY/case-definition.txt`, or another mode, velocities, angles or grid diameters, recorded
 in `STUDY/sweep-definition.txt`; its curve would be replaced, so use a new output directory). The
 bisection settings may change on a resume (a tighter tolerance refines the same points).
-)";
+)md";
 
 }  // namespace
 

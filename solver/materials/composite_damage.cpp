@@ -1,245 +1,15 @@
+// The composite damage model, seed eqs (9)-(16) (see composite_damage.hpp): the effective stress
+// of the undamaged medium, its objective rate update, the damage kinetics over a step, the
+// nominal stress of the damaged medium and the failure criterion.
 #include "solver/materials/composite_damage.hpp"
-
-#include <fmt/format.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
-#include <string>
 #include <utility>
 
-#include "core/toml_reader.hpp"
-
 namespace sphield::solver {
-namespace {
-
-constexpr std::array<int, 6> kVoigtI{0, 1, 2, 0, 0, 1};
-constexpr std::array<int, 6> kVoigtJ{0, 1, 2, 1, 2, 2};
-
-/// Engineering-Voigt strain vector -> symmetric tensor.
-Mat3 from_voigt_strain(const Vec6& v) {
-  Mat3 e;
-  e << v(0), 0.5 * v(3), 0.5 * v(4), 0.5 * v(3), v(1), 0.5 * v(5), 0.5 * v(4), 0.5 * v(5), v(2);
-  return e;
-}
-
-/// int_0^1 (a + (b - a) t - c)_+ dt: exact for a linear path.
-double positive_part_integral(double a, double b, double c) {
-  const double fa = a - c, fb = b - c;
-  if (fa >= 0 && fb >= 0) return 0.5 * (fa + fb);
-  if (fa <= 0 && fb <= 0) return 0.0;
-  const double m = std::max(fa, fb);
-  return m * m / (2.0 * std::abs(fb - fa));
-}
-
-/// Mandel weights: Voigt (engineering strain) stiffness -> symmetric Mandel matrix.
-Mat6 mandel(const Mat6& C) {
-  Vec6 w;
-  w << 1, 1, 1, std::sqrt(2.0), std::sqrt(2.0), std::sqrt(2.0);
-  return w.asDiagonal() * C * w.asDiagonal();
-}
-
-bool positive_definite(const Mat6& C) {
-  const Mat6 m = mandel(C);
-  if (!m.isApprox(m.transpose(), 1e-9)) return false;
-  Eigen::SelfAdjointEigenSolver<Mat6> es(0.5 * (m + m.transpose()));
-  return es.eigenvalues().minCoeff() > 0;
-}
-
-double min_eigenvalue(const Mat6& A) {
-  Eigen::SelfAdjointEigenSolver<Mat6> es(0.5 * (A + A.transpose()));
-  return es.eigenvalues().minCoeff();
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// Elasticity
-
-Mat6 orthotropic_compliance(const OrthotropicElasticity& e) {
-  Mat6 S = Mat6::Zero();
-  S(0, 0) = 1.0 / e.young_1;
-  S(1, 1) = 1.0 / e.young_2;
-  S(2, 2) = 1.0 / e.young_3;
-  S(0, 1) = S(1, 0) = -e.poisson_12 / e.young_1;
-  S(0, 2) = S(2, 0) = -e.poisson_13 / e.young_1;
-  S(1, 2) = S(2, 1) = -e.poisson_23 / e.young_2;
-  S(3, 3) = 1.0 / e.shear_12;
-  S(4, 4) = 1.0 / e.shear_13;
-  S(5, 5) = 1.0 / e.shear_23;
-  return S;
-}
-
-Mat6 orthotropic_stiffness(const OrthotropicElasticity& e) {
-  const double moduli[] = {e.young_1, e.young_2, e.young_3, e.shear_12, e.shear_13, e.shear_23};
-  for (double m : moduli) {
-    if (!(m > 0)) throw std::invalid_argument("orthotropic elasticity: every modulus must be > 0");
-  }
-  const Mat6 S = orthotropic_compliance(e);
-  if (!positive_definite(S)) {
-    throw std::invalid_argument(
-        "orthotropic elasticity: the compliance is not positive definite (Poisson's ratios too "
-        "large "
-        "for the moduli: need nu_ij^2 < E_i/E_j and det > 0)");
-  }
-  Mat6 C = S.inverse();
-  return 0.5 * (C + C.transpose());
-}
-
-Vec6 to_voigt_stress(const Mat3& s) {
-  Vec6 v;
-  for (int k = 0; k < 6; ++k) v(k) = 0.5 * (s(kVoigtI[k], kVoigtJ[k]) + s(kVoigtJ[k], kVoigtI[k]));
-  return v;
-}
-
-Mat3 from_voigt_stress(const Vec6& v) {
-  Mat3 s;
-  s << v(0), v(3), v(4), v(3), v(1), v(5), v(4), v(5), v(2);
-  return s;
-}
-
-Vec6 to_voigt_strain(const Mat3& e) {
-  Vec6 v;
-  for (int k = 0; k < 6; ++k) {
-    const double sym = 0.5 * (e(kVoigtI[k], kVoigtJ[k]) + e(kVoigtJ[k], kVoigtI[k]));
-    v(k) = k < 3 ? sym : 2.0 * sym;
-  }
-  return v;
-}
-
-Mat3 rotation_about_z(double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  Mat3 R;
-  R << c, -s, 0, s, c, 0, 0, 0, 1;
-  return R;
-}
-
-Mat6 rotate_stiffness(const Mat6& C, const Mat3& R) {
-  Mat6 out;
-  for (int j = 0; j < 6; ++j) {
-    Vec6 unit = Vec6::Zero();
-    unit(j) = 1.0;
-    const Mat3 eps_new = from_voigt_strain(unit);
-    const Mat3 eps_mat = R.transpose() * eps_new * R;
-    const Mat3 sig_mat = from_voigt_stress(C * to_voigt_strain(eps_mat));
-    out.col(j) = to_voigt_stress(R * sig_mat * R.transpose());
-  }
-  return 0.5 * (out + out.transpose());
-}
-
-Mat6 laminate_stiffness(const Mat6& ply, const std::vector<double>& ply_angles_rad) {
-  if (ply_angles_rad.empty()) throw std::invalid_argument("laminate_stiffness: no plies");
-  // In-plane components I = (11, 22, 12) are uniform through the plies as strains, the
-  // out-of-plane ones O = (33, 13, 23) as stresses: average the mixed matrix H, [s_I; e_O] = H
-  // [e_I; s_O].
-  const std::array<int, 3> I{0, 1, 3}, O{2, 4, 5};
-  using Mat3x3 = Eigen::Matrix3d;
-  auto block = [](const Mat6& C, const std::array<int, 3>& r, const std::array<int, 3>& c) {
-    Mat3x3 b;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        b(i, j) = C(r[static_cast<std::size_t>(i)], c[static_cast<std::size_t>(j)]);
-    return b;
-  };
-  Mat3x3 hII = Mat3x3::Zero(), hIO = Mat3x3::Zero(), hOI = Mat3x3::Zero(), hOO = Mat3x3::Zero();
-  for (double a : ply_angles_rad) {
-    const Mat6 C = rotate_stiffness(ply, rotation_about_z(a));
-    const Mat3x3 cII = block(C, I, I), cIO = block(C, I, O), cOI = block(C, O, I),
-                 cOO = block(C, O, O);
-    const Mat3x3 cOOinv = cOO.inverse();
-    hII += cII - cIO * cOOinv * cOI;
-    hIO += cIO * cOOinv;
-    hOI += -cOOinv * cOI;
-    hOO += cOOinv;
-  }
-  const double n = static_cast<double>(ply_angles_rad.size());
-  hII /= n;
-  hIO /= n;
-  hOI /= n;
-  hOO /= n;
-  const Mat3x3 cOO = hOO.inverse();
-  const Mat3x3 cOI = -cOO * hOI;
-  const Mat3x3 cIO = hIO * cOO;
-  const Mat3x3 cII = hII - hIO * cOO * hOI;
-  Mat6 out = Mat6::Zero();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      const auto ii = static_cast<std::size_t>(i), jj = static_cast<std::size_t>(j);
-      out(I[ii], I[jj]) = cII(i, j);
-      out(I[ii], O[jj]) = cIO(i, j);
-      out(O[ii], I[jj]) = cOI(i, j);
-      out(O[ii], O[jj]) = cOO(i, j);
-    }
-  }
-  return 0.5 * (out + out.transpose());
-}
-
-std::vector<double> ply_angles(Stacking s) {
-  const double q = std::acos(-1.0) / 4.0;
-  switch (s) {
-    case Stacking::unidirectional:
-      return {0.0};
-    case Stacking::cross_ply:
-      return {0.0, 2.0 * q};
-    case Stacking::quasi_isotropic:
-      return {0.0, q, -q, 2.0 * q};
-  }
-  return {0.0};
-}
-
-// ---------------------------------------------------------------------------------------------
-// Damage kinetics and dissipation, eqs (12), (14), (15)
-
-double damage_rate(const DamageKinetics& k, double s) {
-  if (k.shear) return k.tensile_rate * std::max(std::abs(s) - k.tensile_threshold, 0.0);
-  return k.tensile_rate * std::max(s - k.tensile_threshold, 0.0) +
-         k.compressive_rate * std::max(-k.compressive_threshold - s, 0.0);
-}
-
-double damage_increment(const DamageKinetics& k, double s0, double s1, double dt) {
-  if (!(dt > 0)) return 0.0;
-  if (k.shear) {
-    // (|s| - S)_+ = (s - S)_+ + (-s - S)_+ for S >= 0.
-    return k.tensile_rate * dt *
-           (positive_part_integral(s0, s1, k.tensile_threshold) +
-            positive_part_integral(-s0, -s1, k.tensile_threshold));
-  }
-  return dt * (k.tensile_rate * positive_part_integral(s0, s1, k.tensile_threshold) +
-               k.compressive_rate * positive_part_integral(-s0, -s1, k.compressive_threshold));
-}
-
-double damage_rate_sensitivity(const DamageKinetics& k, double s, double omega) {
-  const double inv = 1.0 / std::max(1.0 - omega, 1.0 - kMaxDamage);
-  if (k.shear) {
-    if (std::abs(s) > k.tensile_threshold && k.tensile_rate > 0)
-      return (s > 0 ? 1.0 : -1.0) * k.tensile_rate * inv;
-    return 0.0;
-  }
-  if (s > k.tensile_threshold && k.tensile_rate > 0) return k.tensile_rate * inv;
-  if (s < -k.compressive_threshold && k.compressive_rate > 0) return -k.compressive_rate * inv;
-  return 0.0;
-}
-
-double fracture_dissipation(const Mat6& onsager, const Vec6& omega_dot) {
-  return omega_dot.dot(onsager * omega_dot);
-}
-
-Mat6 onsager_matrix(double a1111, double a2222, double a3333, double a1122, double a1133,
-                    double a2233, double a1212, double a1313, double a2323) {
-  Mat6 A = Mat6::Zero();
-  A(0, 0) = a1111;
-  A(1, 1) = a2222;
-  A(2, 2) = a3333;
-  A(0, 1) = A(1, 0) = a1122;
-  A(0, 2) = A(2, 0) = a1133;
-  A(1, 2) = A(2, 1) = a2233;
-  A(3, 3) = 2.0 * a1212;
-  A(4, 4) = 2.0 * a1313;
-  A(5, 5) = 2.0 * a2323;
-  return A;
-}
 
 Vec6 damage_vector(const MaterialPoint& mp) {
   Vec6 w;
@@ -315,6 +85,7 @@ double CompositeDamageModel::eos_excess(double rho, double e) const {
   return params_.eos.evaluate(rho, e).pressure - bulk_modulus_eos_ * std::log(rho / rho0);
 }
 
+// eq (14): the damage-rate strain eps_omega_k = (A omega)_k d(omega_dot_k)/d(sigma_k).
 Vec6 CompositeDamageModel::damage_strain(const Vec6& effective, const Vec6& omega) const {
   const Vec6 a_omega = onsager_ * omega;
   Vec6 g;
@@ -325,6 +96,8 @@ Vec6 CompositeDamageModel::damage_strain(const Vec6& effective, const Vec6& omeg
   return g;
 }
 
+// eq (10): sigma = C(omega) : eps with the damaged stiffness of
+// eq (11): C_(ij)kl = C0_(ij)kl (1 - omega_(ij)), row by row (and eq (14)'s C0 : eps_omega).
 Vec6 CompositeDamageModel::nominal_stress(const Vec6& effective, const Vec6& omega,
                                           double pressure) const {
   const Vec6 total = effective + stiffness_ * damage_strain(effective, omega);
@@ -335,6 +108,8 @@ Vec6 CompositeDamageModel::nominal_stress(const Vec6& effective, const Vec6& ome
   return nominal;
 }
 
+// eq (13): sigma_hat = rho dF/d eps^e, the stress of the undamaged medium, recovered from the
+// nominal one by inverting eqs (11) and (14).
 Vec6 CompositeDamageModel::effective_stress(const Vec6& nominal, const Vec6& omega,
                                             double pressure) const {
   Vec6 shifted = nominal;
@@ -388,7 +163,7 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp,
     const Mat3 eff_sim = Q * (R0 * from_voigt_stress(eff0) * R0.transpose()) * Q.transpose();
     const Vec6 eff_start = to_voigt_stress(R1.transpose() * eff_sim * R1);
 
-    // Eq (9) in rate form plus the EOS excess.
+    // eq (9) in rate form, d(sigma_hat)/dt = C0 : D, plus the EOS excess.
     const Mat3 Rh = rotation_about_z(theta0 + 0.5 * dtheta);
     const Vec6 deps = dt * to_voigt_strain(Rh.transpose() * D * Rh);
     const double k0 = bulk_modulus_eos_, rho_ref = p.eos.reference_density;
@@ -397,14 +172,14 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp,
     Vec6 eff1 = eff_start + stiffness_ * deps;
     eff1.head<3>().array() -= dq;
 
-    // Eq (15), exact for the linear effective-stress path over the step.
+    // eq (15), exact for the linear effective-stress path over the step.
     Vec6 omega1 = omega0;
     for (int k = 0; k < 6; ++k) {
       const double dw =
           damage_increment(kinetics_[static_cast<std::size_t>(k)], eff_start(k), eff1(k), dt);
       omega1(k) = std::min(omega0(k) + dw, kMaxDamage);
     }
-    // Eq (12), (16).
+    // eq (12): the step's fracture dissipation d_F, summed into D^C.
     if (dt > 0) {
       const Vec6 omega_dot = (omega1 - omega0) / dt;
       d_f = fracture_dissipation(onsager_, omega_dot);
@@ -412,10 +187,10 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp,
     }
     set_damage_vector(mp, omega1);
     mp.material_axis_angle += dtheta;
-    if (mp.specific_dissipation >= p.critical_dissipation) {
+    if (mp.specific_dissipation >= p.critical_dissipation) {  // eq (16): D^C reaches D*^C
       mp.failed = true;
     } else {
-      // Eq (11) and (14) back in the simulation frame.
+      // The nominal stress of eqs (11) and (14), back in the simulation frame.
       const Mat3 sigma1 =
           R1 * from_voigt_stress(nominal_stress(eff1, omega1, eos1.pressure)) * R1.transpose();
       mp.pressure = -sigma1.trace() / 3.0;
@@ -439,173 +214,6 @@ double CompositeDamageModel::update(const StepInput& in, MaterialPoint& mp,
   if (mp.failed) return eos1.sound_speed;
   const double extra = std::max(0.0, rho * eos1.sound_speed * eos1.sound_speed - bulk_modulus_eos_);
   return std::sqrt((max_wave_modulus_ + extra) / rho);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Reading the material file
-
-namespace {
-
-using core::QuantityKind;
-using core::TableReader;
-
-const toml::table& required_section(const toml::table& root, const std::filesystem::path& file,
-                                    const char* name, const char* keys) {
-  const auto* t = root[name].as_table();
-  if (!t)
-    TableReader(root, file, "").fail(name, fmt::format("missing section [{}] ({})", name, keys));
-  return *t;
-}
-
-void allow_text(TableReader& r) {
-  r.allow("source");
-  r.allow("notes");
-}
-
-double positive(TableReader& r, const std::string& key, QuantityKind kind) {
-  const double v = r.quantity(key, kind);
-  r.require_positive(key, v);
-  return v;
-}
-
-double non_negative(TableReader& r, const std::string& key, QuantityKind kind,
-                    std::optional<double> def = {}) {
-  const double v = r.quantity(key, kind, def);
-  r.require_non_negative(key, v);
-  return v;
-}
-
-}  // namespace
-
-CompositeDamageParams read_composite_damage_params(const toml::table& root,
-                                                   const std::filesystem::path& file,
-                                                   const MieGruneisen& eos,
-                                                   double layup_angle_rad) {
-  CompositeDamageParams p;
-  p.eos = eos;
-  p.layup_angle = layup_angle_rad;
-  {
-    TableReader r(
-        required_section(root, file, "elastic", "ply moduli E1..E3, G12..G23, nu12..nu23"), file,
-        "elastic");
-    auto& e = p.ply;
-    e.young_1 = positive(r, "young_modulus_1", QuantityKind::pressure);
-    e.young_2 = positive(r, "young_modulus_2", QuantityKind::pressure);
-    e.young_3 = positive(r, "young_modulus_3", QuantityKind::pressure);
-    e.shear_12 = positive(r, "shear_modulus_12", QuantityKind::pressure);
-    e.shear_13 = positive(r, "shear_modulus_13", QuantityKind::pressure);
-    e.shear_23 = positive(r, "shear_modulus_23", QuantityKind::pressure);
-    e.poisson_12 = r.number("poisson_ratio_12");
-    r.require_range("poisson_ratio_12", e.poisson_12, -1.0, 1.0);
-    e.poisson_13 = r.number("poisson_ratio_13");
-    r.require_range("poisson_ratio_13", e.poisson_13, -1.0, 1.0);
-    e.poisson_23 = r.number("poisson_ratio_23");
-    r.require_range("poisson_ratio_23", e.poisson_23, -1.0, 1.0);
-    allow_text(r);
-    r.finish();
-    if (!positive_definite(orthotropic_compliance(e))) {
-      r.fail("poisson_ratio_23",
-             "the ply constants are not positive definite (need nu_ij^2 < E_i/E_j and det > 0)");
-    }
-  }
-  {
-    TableReader r(required_section(root, file, "laminate", "stacking"), file, "laminate");
-    const std::string s = r.choice("stacking", {"unidirectional", "cross_ply", "quasi_isotropic"});
-    p.stacking = s == "unidirectional" ? Stacking::unidirectional
-                 : s == "cross_ply"    ? Stacking::cross_ply
-                                       : Stacking::quasi_isotropic;
-    allow_text(r);
-    r.finish();
-  }
-  p.stiffness = laminate_stiffness(orthotropic_stiffness(p.ply), ply_angles(p.stacking));
-  {
-    TableReader r(required_section(root, file, "strength",
-                                   "ply strengths Xt, Xc, Yt, Yc, Zt, Zc, S12, S13, S23"),
-                  file, "strength");
-    auto& s = p.strengths;
-    s.tensile_1 = positive(r, "tensile_strength_1", QuantityKind::pressure);
-    s.compressive_1 = positive(r, "compressive_strength_1", QuantityKind::pressure);
-    s.tensile_2 = positive(r, "tensile_strength_2", QuantityKind::pressure);
-    s.compressive_2 = positive(r, "compressive_strength_2", QuantityKind::pressure);
-    s.tensile_3 = positive(r, "tensile_strength_3", QuantityKind::pressure);
-    s.compressive_3 = positive(r, "compressive_strength_3", QuantityKind::pressure);
-    s.shear_12 = positive(r, "shear_strength_12", QuantityKind::pressure);
-    s.shear_13 = positive(r, "shear_strength_13", QuantityKind::pressure);
-    s.shear_23 = positive(r, "shear_strength_23", QuantityKind::pressure);
-    allow_text(r);
-    r.finish();
-  }
-  {
-    TableReader r(
-        required_section(root, file, "damage", "eq (15) thresholds and rates per laminate axis"),
-        file, "damage");
-    for (int a = 1; a <= 3; ++a) {
-      auto& k = p.kinetics[static_cast<std::size_t>(a - 1)];
-      k.tensile_threshold =
-          non_negative(r, fmt::format("tensile_threshold_{}", a), QuantityKind::pressure);
-      k.compressive_threshold =
-          non_negative(r, fmt::format("compressive_threshold_{}", a), QuantityKind::pressure);
-      k.tensile_rate =
-          non_negative(r, fmt::format("tensile_rate_{}", a), QuantityKind::inverse_pressure_time);
-      k.compressive_rate = non_negative(r, fmt::format("compressive_rate_{}", a),
-                                        QuantityKind::inverse_pressure_time);
-    }
-    const char* planes[] = {"12", "13", "23"};
-    for (int s = 0; s < 3; ++s) {
-      auto& k = p.kinetics[static_cast<std::size_t>(3 + s)];
-      k.shear = true;
-      k.tensile_threshold =
-          non_negative(r, fmt::format("shear_threshold_{}", planes[s]), QuantityKind::pressure);
-      k.tensile_rate = non_negative(r, fmt::format("shear_rate_{}", planes[s]),
-                                    QuantityKind::inverse_pressure_time);
-      k.compressive_threshold = k.tensile_threshold;
-      k.compressive_rate = k.tensile_rate;
-    }
-    allow_text(r);
-    r.finish();
-  }
-  {
-    TableReader r(
-        required_section(root, file, "dissipation", "Onsager matrix onsager_1111 ... onsager_2323"),
-        file, "dissipation");
-    const auto v = QuantityKind::viscosity;
-    const double a1111 = non_negative(r, "onsager_1111", v),
-                 a2222 = non_negative(r, "onsager_2222", v),
-                 a3333 = non_negative(r, "onsager_3333", v);
-    const double a1122 = r.quantity("onsager_1122", v, 0.0),
-                 a1133 = r.quantity("onsager_1133", v, 0.0),
-                 a2233 = r.quantity("onsager_2233", v, 0.0);
-    const double a1212 = non_negative(r, "onsager_1212", v),
-                 a1313 = non_negative(r, "onsager_1313", v),
-                 a2323 = non_negative(r, "onsager_2323", v);
-    allow_text(r);
-    r.finish();
-    p.onsager = onsager_matrix(a1111, a2222, a3333, a1122, a1133, a2233, a1212, a1313, a2323);
-    const double scale = std::max(p.onsager.cwiseAbs().maxCoeff(), 1e-300);
-    if (min_eigenvalue(p.onsager) < -1e-12 * scale) {
-      r.fail("onsager_1122",
-             fmt::format("the Onsager matrix A is not positive semi-definite (smallest eigenvalue "
-                         "{:.4g} Pa*s): d_F of eq (12) could be negative",
-                         min_eigenvalue(p.onsager)));
-    }
-  }
-  {
-    TableReader r(required_section(root, file, "failure", "critical_dissipation"), file, "failure");
-    p.critical_dissipation = positive(r, "critical_dissipation", QuantityKind::specific_energy);
-    allow_text(r);
-    r.finish();
-  }
-  {
-    TableReader r(required_section(root, file, "thermal", "specific_heat, thermal_conductivity"),
-                  file, "thermal");
-    p.specific_heat = positive(r, "specific_heat", QuantityKind::specific_heat);
-    p.thermal_conductivity = non_negative(r, "thermal_conductivity", QuantityKind::conductivity);
-    p.reference_temperature = r.quantity("reference_temperature", QuantityKind::temperature, 293.0);
-    r.require_positive("reference_temperature", p.reference_temperature);
-    allow_text(r);
-    r.finish();
-  }
-  return p;
 }
 
 }  // namespace sphield::solver

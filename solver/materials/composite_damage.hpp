@@ -20,6 +20,9 @@
 // parameters are (omega_x, omega_y, omega_xy) = (damage_x, damage_y, damage_xy); damage_z
 // degrades the out-of-plane (plane strain) or hoop stress.
 // Voigt order everywhere: (11, 22, 33, 12, 13, 23), engineering shear strains.
+// Files: voigt.hpp (Voigt algebra), laminate.hpp (ply elasticity, eq (9), and the laminate's
+// homogenisation), composite_kinetics.hpp (eqs (12), (14), (15)), composite_damage.cpp (the
+// model: eqs (9)-(11), (13), (14), (16)), composite_damage_reader.cpp (its material sections).
 //
 // Equations (seed numbering):
 //  (9)  orthotropic elasticity, in rate (hypo-elastic) form in the co-rotating local axes:
@@ -93,79 +96,13 @@
 #include <filesystem>
 #include <vector>
 
+#include "solver/materials/composite_kinetics.hpp"
+#include "solver/materials/laminate.hpp"
 #include "solver/materials/material_point.hpp"
 #include "solver/materials/mie_gruneisen.hpp"
+#include "solver/materials/voigt.hpp"
 
 namespace sphield::solver {
-
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
-
-/// Largest damage a component reaches (the row keeps a thousandth of its stiffness, so the
-/// effective stress stays recoverable from the nominal one).
-inline constexpr double kMaxDamage = 0.999;
-
-/// Ply (or equivalent-medium) engineering constants in laminate axes (Pa, -).
-/// nu_ij = -eps_j / eps_i under uniaxial stress sigma_i (so nu_ij / E_i = nu_ji / E_j).
-struct OrthotropicElasticity {
-  double young_1 = 0, young_2 = 0, young_3 = 0;
-  double shear_12 = 0, shear_13 = 0, shear_23 = 0;
-  double poisson_12 = 0, poisson_13 = 0, poisson_23 = 0;
-};
-
-/// Compliance S (eps = S sigma, Voigt, engineering shear), eq (9) extended to 3-D.
-[[nodiscard]] Mat6 orthotropic_compliance(const OrthotropicElasticity& e);
-/// C0 = S^-1; throws std::invalid_argument if the constants are not positive definite.
-[[nodiscard]] Mat6 orthotropic_stiffness(const OrthotropicElasticity& e);
-/// Stiffness of a medium whose material axes are turned by R (columns: material axes in the
-/// new frame): sigma' = R sigma(R^T eps' R) R^T.
-[[nodiscard]] Mat6 rotate_stiffness(const Mat6& C, const Mat3& R);
-/// Rotation about z (axis 3) by angle (rad).
-[[nodiscard]] Mat3 rotation_about_z(double angle);
-/// Equivalent stiffness of equal-thickness plies at the given angles about axis 3
-/// (uniform in-plane strain, uniform out-of-plane stress; Sun & Li 1988).
-[[nodiscard]] Mat6 laminate_stiffness(const Mat6& ply, const std::vector<double>& ply_angles_rad);
-
-/// Voigt vector <-> symmetric tensor (stress convention: no factor 2 on shear).
-[[nodiscard]] Vec6 to_voigt_stress(const Mat3& s);
-[[nodiscard]] Mat3 from_voigt_stress(const Vec6& v);
-/// Strain convention: engineering shear (2 eps_ij).
-[[nodiscard]] Vec6 to_voigt_strain(const Mat3& e);
-
-/// Eq (15) for one damage component.
-struct DamageKinetics {
-  double tensile_threshold = 0;      // sigma_t (Pa); shear components: S
-  double compressive_threshold = 0;  // sigma_c (Pa); unused for shear
-  double tensile_rate = 0;           // B_t (1/(Pa s)); shear: B_s
-  double compressive_rate = 0;       // B_c (1/(Pa s)); unused for shear
-  bool shear = false;
-};
-
-/// omega_dot of eq (15) at effective stress s (Pa).
-[[nodiscard]] double damage_rate(const DamageKinetics& k, double s);
-/// Exact integral of eq (15) over dt for an effective stress varying linearly from s0 to s1.
-[[nodiscard]] double damage_increment(const DamageKinetics& k, double s0, double s1, double dt);
-/// d(omega_dot)/d(sigma) of eq (14) at effective stress s and damage omega (0 when inactive).
-[[nodiscard]] double damage_rate_sensitivity(const DamageKinetics& k, double s, double omega);
-/// d_F = omega_dot^T A omega_dot, eq (12) (W/m^3).
-[[nodiscard]] double fracture_dissipation(const Mat6& onsager, const Vec6& omega_dot);
-/// Onsager matrix from the seed's tensor components (Pa s): normal couplings and the shear
-/// terms, d_F = sum A_iijj w_i w_j + 2 A1212 w12^2 + 2 A1313 w13^2 + 2 A2323 w23^2.
-[[nodiscard]] Mat6 onsager_matrix(double a1111, double a2222, double a3333, double a1122,
-                                  double a1133, double a2233, double a1212, double a1313,
-                                  double a2323);
-
-enum class Stacking { unidirectional, cross_ply, quasi_isotropic };
-/// Ply angles of a stacking (rad): {0}, {0, 90 deg}, {0, 45, -45, 90 deg}.
-[[nodiscard]] std::vector<double> ply_angles(Stacking s);
-
-/// Quasi-static strengths of the ply (Pa), reference data for the calibration tool.
-struct LaminaStrengths {
-  double tensile_1 = 0, compressive_1 = 0;  // Xt, Xc
-  double tensile_2 = 0, compressive_2 = 0;  // Yt, Yc
-  double tensile_3 = 0, compressive_3 = 0;  // Zt, Zc
-  double shear_12 = 0, shear_13 = 0, shear_23 = 0;
-};
 
 struct CompositeDamageParams {
   MieGruneisen eos;

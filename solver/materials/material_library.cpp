@@ -1,3 +1,6 @@
+// The material library: [material] and [eos] of every file, the elastic_plastic model's sections,
+// and the dispatch to the models' readers. Every key is read through its declaration
+// (material_keys.cpp).
 #include "solver/materials/material_library.hpp"
 
 #include <fmt/format.h>
@@ -7,11 +10,12 @@
 #include <vector>
 
 #include "core/toml_reader.hpp"
+#include "solver/materials/material_keys.hpp"
 
 namespace sphield::solver {
 namespace {
 
-using core::QuantityKind;
+using core::DeclaredReader;
 using core::TableReader;
 
 ElasticPlasticParams read_elastic_plastic(const toml::table& root,
@@ -20,49 +24,24 @@ ElasticPlasticParams read_elastic_plastic(const toml::table& root,
   ElasticPlasticParams p;
   p.eos = eos;
   if (hydro) return p;
-  if (const auto* t = root["elastic"].as_table()) {
-    TableReader r(*t, file, "elastic");
-    p.shear_modulus = r.quantity("shear_modulus", QuantityKind::pressure);
-    r.require_positive("shear_modulus", p.shear_modulus);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  } else {
-    TableReader(root, file, "").fail("elastic", "missing section [elastic] (shear_modulus)");
-  }
-  if (const auto* t = root["plastic"].as_table()) {
-    TableReader r(*t, file, "plastic");
-    p.yield_stress = r.quantity("yield_stress", QuantityKind::pressure);
-    r.require_non_negative("yield_stress", p.yield_stress);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  } else {
-    TableReader(root, file, "").fail("plastic", "missing section [plastic] (yield_stress)");
-  }
+  const core::KeyTable& keys = elastic_plastic_keys();
+  p.shear_modulus =
+      section_reader(keys, required_section(root, file, keys, "elastic"), file, "elastic")
+          .quantity("shear_modulus");
+  p.yield_stress =
+      section_reader(keys, required_section(root, file, keys, "plastic"), file, "plastic")
+          .quantity("yield_stress");
   if (const auto* t = root["failure"].as_table()) {
-    TableReader r(*t, file, "failure");
-    p.tension_cutoff = r.quantity("tension_cutoff", QuantityKind::pressure, 0.0);
-    r.require_non_negative("tension_cutoff", p.tension_cutoff);
-    r.allow("critical_dissipation");  // the metal_damage model's key (files run either model)
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
+    p.tension_cutoff = section_reader(keys, *t, file, "failure").quantity("tension_cutoff");
   }
   return p;
 }
 
-/// Unknown top-level sections are errors: the sections each model (as declared in the file) reads.
+/// Unknown top-level sections are errors: the sections each model (as declared in the file)
+/// reads.
 void check_sections(const toml::table& root, const std::filesystem::path& file,
                     const std::string& model) {
-  std::vector<std::string> known = {"material", "eos"};
-  if (model == "hydro" || model == "elastic_plastic" || model == "metal_damage") {
-    known.insert(known.end(),
-                 {"elastic", "plastic", "failure", "viscoplastic", "damage", "thermal"});
-  } else {
-    known.insert(known.end(), {"elastic", "laminate", "strength", "damage", "dissipation",
-                               "failure", "thermal"});
-  }
+  const std::vector<std::string> known = model_sections(model);
   for (const auto& [key, node] : root) {
     const std::string name(key.str());
     if (std::find(known.begin(), known.end(), name) != known.end()) continue;
@@ -73,26 +52,53 @@ void check_sections(const toml::table& root, const std::filesystem::path& file,
   }
 }
 
+const toml::table& common_section(const toml::table& root, const std::filesystem::path& file,
+                                  const char* name) {
+  const auto* t = root[name].as_table();
+  if (!t) TableReader(root, file, "").fail(name, fmt::format("missing section [{}]", name));
+  return *t;
+}
+
+// [eos] type = "ideal_gas" (model = "hydro" only), for the gas-dynamics verification problems.
+ElasticPlasticModel read_ideal_gas(DeclaredReader& r, const Material& m) {
+  if (m.model_name != "hydro") r.fail("type", "ideal_gas needs [material] model = \"hydro\"");
+  for (const char* key : {"sound_speed", "hugoniot_slope", "gruneisen"}) {
+    r.reject_unless(key, false, "type = \"mie_gruneisen\"");
+  }
+  ElasticPlasticParams params;
+  params.eos.reference_density = m.density;
+  params.ideal_gas = IdealGas{r.number("gamma")};
+  return ElasticPlasticModel(params);
+}
+
+MieGruneisen read_mie_gruneisen(DeclaredReader& r, double density) {
+  r.reject_unless("gamma", false, "type = \"ideal_gas\"");
+  MieGruneisen eos;
+  eos.reference_density = density;
+  eos.sound_speed = r.quantity("sound_speed");
+  eos.hugoniot_slope = r.number("hugoniot_slope");
+  eos.gruneisen = r.number("gruneisen");
+  return eos;
+}
+
+Material read_material_section(const toml::table& root, const std::filesystem::path& file,
+                               const std::string& name) {
+  DeclaredReader r(material_common_keys(), common_section(root, file, "material"), file, "material",
+                   "material");
+  Material m;
+  m.name = r.string("name", name);
+  m.model_name = r.string("model");
+  m.density = r.quantity("density");
+  return m;
+}
+
 }  // namespace
 
 MieGruneisen read_mie_gruneisen(const toml::table& root, const std::filesystem::path& file,
                                 double density) {
-  const auto* t = root["eos"].as_table();
-  if (!t) TableReader(root, file, "").fail("eos", "missing section [eos]");
-  TableReader r(*t, file, "eos");
-  r.choice("type", {"mie_gruneisen"}, std::string("mie_gruneisen"));
-  r.allow("source");
-  r.allow("notes");
-  MieGruneisen eos;
-  eos.reference_density = density;
-  eos.sound_speed = r.quantity("sound_speed", QuantityKind::velocity);
-  r.require_positive("sound_speed", eos.sound_speed);
-  eos.hugoniot_slope = r.number("hugoniot_slope");
-  r.require_range("hugoniot_slope", eos.hugoniot_slope, 0.0, 5.0);
-  eos.gruneisen = r.number("gruneisen");
-  r.require_range("gruneisen", eos.gruneisen, 0.0, 5.0);
-  r.finish();
-  return eos;
+  DeclaredReader r(material_common_keys(), common_section(root, file, "eos"), file, "eos", "eos");
+  r.string("type");
+  return read_mie_gruneisen(r, density);
 }
 
 Material load_material(const std::filesystem::path& materials_dir, const std::string& name,
@@ -103,40 +109,19 @@ Material load_material(const std::filesystem::path& materials_dir, const std::st
         fmt::format("{}: material '{}' not found (no such file)", file.string(), name));
   }
   const toml::table root = core::parse_toml_file(file);
-  const auto* mt = root["material"].as_table();
-  if (!mt) TableReader(root, file, "").fail("material", "missing section [material]");
-  TableReader r(*mt, file, "material");
-  Material m;
-  m.name = r.string("name", name);
-  m.model_name =
-      r.choice("model", {"hydro", "elastic_plastic", "metal_damage", "composite_damage"});
-  m.density = r.quantity("density", QuantityKind::density);
-  r.require_positive("density", m.density);
-  r.allow("source");
-  r.allow("notes");
-  r.allow("description");
-  r.finish();
+  Material m = read_material_section(root, file, name);
   check_sections(root, file, m.model_name);
   if (m.model_name == "metal_damage" && !options.metal_model_override.empty() &&
       options.metal_model_override != "auto") {
     m.model_name = options.metal_model_override;
   }
-  if (const auto* et = root["eos"].as_table();
-      et && (*et)["type"].value_or(std::string()) == "ideal_gas") {
-    if (m.model_name != "hydro")
-      TableReader(*et, file, "eos").fail("type", "ideal_gas needs [material] model = \"hydro\"");
-    TableReader er(*et, file, "eos");
-    er.choice("type", {"ideal_gas"});
-    er.allow("source");
-    ElasticPlasticParams params;
-    params.eos.reference_density = m.density;
-    params.ideal_gas = IdealGas{er.number("gamma")};
-    er.require_range("gamma", params.ideal_gas->gamma, 1.0001, 5.0);
-    er.finish();
-    m.model = ElasticPlasticModel(params);
+  DeclaredReader eos_reader(material_common_keys(), common_section(root, file, "eos"), file, "eos",
+                            "eos");
+  if (eos_reader.string("type") == "ideal_gas") {
+    m.model = read_ideal_gas(eos_reader, m);
     return m;
   }
-  const MieGruneisen eos = read_mie_gruneisen(root, file, m.density);
+  const MieGruneisen eos = read_mie_gruneisen(eos_reader, m.density);
   if (m.model_name == "hydro" || m.model_name == "elastic_plastic") {
     m.model = ElasticPlasticModel(read_elastic_plastic(root, file, eos, m.model_name == "hydro"));
   } else if (m.model_name == "metal_damage") {

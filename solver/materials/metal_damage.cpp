@@ -1,27 +1,15 @@
 // The seed's damageable thermo-elasto-viscoplastic metal, eqs (1)-(8); see metal_damage.hpp.
+// Its material-file sections are read in metal_damage_reader.cpp.
 #include "solver/materials/metal_damage.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 
-#include "core/toml_reader.hpp"
 #include "solver/materials/elastic_plastic.hpp"
 
 namespace sphield::solver {
 namespace {
-
-using core::QuantityKind;
-using core::TableReader;
-
-const toml::table& required_section(const toml::table& root, const std::filesystem::path& file,
-                                    const char* name, const char* keys) {
-  const auto* t = root[name].as_table();
-  if (!t)
-    TableReader(root, file, "")
-        .fail(name, std::string("missing section [") + name + "] (" + keys + ")");
-  return *t;
-}
 
 const double kSqrtTwoThirds = std::sqrt(2.0 / 3.0);
 
@@ -55,7 +43,7 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
   const Mat3 trial = carries_shear ? jaumann_elastic_trial(x.stress, load.velocity_gradient, mu0, h)
                                    : Mat3::Zero();
 
-  // (b) volume damage, eq (4), backward Euler coupled to p(omega) of eq (1).
+  // eq (4): (b) volume damage, backward Euler coupled to p(omega) of eq (1).
   const auto mean_stress = [&](double w) {
     const double s = -porous_pressure(p.eos, rho, e, w).pressure;
     return x.failed ? std::min(s, 0.0) : s;  // a failed particle carries no tension
@@ -72,12 +60,14 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
 
   // (c) + (d) shear damage (psi equation) coupled to the viscoplastic return of eq (3) and the
   // shear-damage strain of eq (2).
-  const double su_trial = std::sqrt(trial.cwiseProduct(trial).sum());
+  const double su_trial = std::sqrt(trial.cwiseProduct(trial).sum());  // eq (7): S_u = sqrt(S:S)
   double su_viscoplastic = su_trial, su = su_trial;
   if (carries_shear) {
     const auto stress_norms = [&](double a, double& su_vp) {
+      // eq (5): eta = eta0 (1 - omega)(1 - alpha), Y = Y0 (1 - omega)(1 - alpha).
       const double intact = (1.0 - y.omega) * (1.0 - a);
       su_vp = viscoplastic_return(su_trial, p.yield_stress * intact, p.viscosity * intact, mu0, h);
+      // eq (2): the shear-damage strain Lambda2 dpsi/dS alpha_dot lowers S_u.
       const double damage_strain =
           p.shear_damage_dissipation * p.shear_rate * (a - x.alpha) / intact;
       return std::max(0.0, su_vp - 2.0 * mu0 * damage_strain);
@@ -99,7 +89,8 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
   }
   if (x.failed) y.pressure = std::max(y.pressure, 0.0);
 
-  // (e) temperature, eq (6): thermoelastic coupling, dissipation sources, conduction.
+  // eq (6): (e) temperature: thermoelastic coupling, dissipation sources, conduction (the core
+  // supplies -div(q)/rho with the Fourier flux q = -kappa grad T of eq (7)).
   const double d_omega = y.omega - x.omega, d_alpha = y.alpha - x.alpha;
   y.fracture = h > 0 ? (p.volume_damage_dissipation * d_omega * d_omega +
                         p.shear_damage_dissipation * d_alpha * d_alpha) /
@@ -112,7 +103,7 @@ std::optional<SubState> advance_substep(const MetalDamageParams& p, const SubSta
   t1 += (y.mechanical + y.fracture) / rho_c + load.conduction_heating * h / p.specific_heat;
   y.temperature = std::max(t1, 1.0);  // floor: an over-large conduction step cannot make T <= 0
 
-  // (f) specific dissipation, eq (8), and the failure criterion.
+  // eq (8): (f) the specific dissipation D and the failure criterion D >= D*.
   y.thermal = p.thermal_conductivity * load.temperature_gradient_sq / y.temperature * h;
   y.dissipation += (y.mechanical + y.fracture + y.thermal) / rho;
   if (!y.failed && y.dissipation >= p.critical_dissipation) y.failed = true;
@@ -148,6 +139,7 @@ double volume_damage_collapse(double omega, double mean_stress, const MetalDamag
                                    : 0.0;
 }
 
+// eq (4): nucleation + viscous pore growth + pore collapse.
 double volume_damage_rate(double omega, double alpha, double mean_stress,
                           const MetalDamageParams& p) {
   return volume_damage_nucleation(omega, alpha, mean_stress, p) +
@@ -160,6 +152,7 @@ double shear_damage_rate(double omega, double alpha, double su, const MetalDamag
   return effective > p.shear_threshold ? p.shear_rate * (effective - p.shear_threshold) : 0.0;
 }
 
+// eq (1) in the P-alpha form: p = (1 - omega) p_s(rho / (1 - omega), e).
 MieGruneisen::State porous_pressure(const MieGruneisen& eos, double density,
                                     double specific_internal_energy, double omega) {
   const double intact = 1.0 - omega;
@@ -167,6 +160,7 @@ MieGruneisen::State porous_pressure(const MieGruneisen& eos, double density,
   return {intact * solid.pressure, solid.sound_speed};
 }
 
+// eq (3) by backward Euler: S_u = k + (S_u,trial - k) / (1 + mu0 h / eta), k = sqrt(2/3) Y.
 double viscoplastic_return(double su_trial, double yield_stress, double viscosity,
                            double shear_modulus, double h) {
   const double k = kSqrtTwoThirds * std::max(yield_stress, 0.0);
@@ -244,85 +238,6 @@ double MetalDamageModel::update(const StepInput& in, MaterialPoint& mp,
   const double g = (x.failed || p.shear_modulus <= 0) ? 0.0 : p.shear_modulus;
   const double cb = x.bulk_sound_speed;
   return std::sqrt(cb * cb + 4.0 * g / (3.0 * std::max(in.density, 1e-12)));
-}
-
-// ---- reader -----------------------------------------------------------------------------------
-
-MetalDamageParams read_metal_damage_params(const toml::table& root,
-                                           const std::filesystem::path& file,
-                                           const MieGruneisen& eos) {
-  MetalDamageParams p;
-  p.eos = eos;
-  {
-    TableReader r(required_section(root, file, "elastic", "shear_modulus"), file, "elastic");
-    p.shear_modulus = r.quantity("shear_modulus", QuantityKind::pressure);
-    r.require_positive("shear_modulus", p.shear_modulus);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  }
-  {
-    TableReader r(required_section(root, file, "plastic", "yield_stress"), file, "plastic");
-    p.yield_stress = r.quantity("yield_stress", QuantityKind::pressure);
-    r.require_positive("yield_stress", p.yield_stress);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  }
-  {
-    TableReader r(required_section(root, file, "viscoplastic", "viscosity"), file, "viscoplastic");
-    p.viscosity = r.quantity("viscosity", QuantityKind::viscosity);
-    r.require_positive("viscosity", p.viscosity);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  }
-  {
-    TableReader r(
-        required_section(root, file, "damage",
-                         "nucleation_threshold, nucleation_rate, shear_threshold, shear_rate, "
-                         "volume_damage_dissipation, shear_damage_dissipation"),
-        file, "damage");
-    p.nucleation_threshold = r.quantity("nucleation_threshold", QuantityKind::pressure);
-    r.require_positive("nucleation_threshold", p.nucleation_threshold);
-    p.nucleation_rate = r.quantity("nucleation_rate", QuantityKind::inverse_pressure_time);
-    r.require_non_negative("nucleation_rate", p.nucleation_rate);
-    p.shear_threshold = r.quantity("shear_threshold", QuantityKind::pressure);
-    r.require_positive("shear_threshold", p.shear_threshold);
-    p.shear_rate = r.quantity("shear_rate", QuantityKind::inverse_pressure_time);
-    r.require_non_negative("shear_rate", p.shear_rate);
-    p.volume_damage_dissipation = r.quantity("volume_damage_dissipation", QuantityKind::viscosity);
-    r.require_non_negative("volume_damage_dissipation", p.volume_damage_dissipation);
-    p.shear_damage_dissipation = r.quantity("shear_damage_dissipation", QuantityKind::viscosity);
-    r.require_non_negative("shear_damage_dissipation", p.shear_damage_dissipation);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  }
-  {
-    TableReader r(required_section(root, file, "thermal",
-                                   "specific_heat, thermal_conductivity, volume_expansion"),
-                  file, "thermal");
-    p.specific_heat = r.quantity("specific_heat", QuantityKind::specific_heat);
-    r.require_positive("specific_heat", p.specific_heat);
-    p.thermal_conductivity = r.quantity("thermal_conductivity", QuantityKind::conductivity);
-    r.require_non_negative("thermal_conductivity", p.thermal_conductivity);
-    p.volume_expansion = r.quantity("volume_expansion", QuantityKind::inverse_temperature);
-    r.require_non_negative("volume_expansion", p.volume_expansion);
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  }
-  {
-    TableReader r(required_section(root, file, "failure", "critical_dissipation"), file, "failure");
-    p.critical_dissipation = r.quantity("critical_dissipation", QuantityKind::specific_energy);
-    r.require_positive("critical_dissipation", p.critical_dissipation);
-    r.allow("tension_cutoff");  // the elastic_plastic model's key
-    r.allow("source");
-    r.allow("notes");
-    r.finish();
-  }
-  return p;
 }
 
 }  // namespace sphield::solver

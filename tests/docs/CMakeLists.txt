@@ -1,6 +1,6 @@
-# The user guide (docs/) against the code: the generated case reference is up to date, and the
-# keys of the case and study references are exactly those the readers accept.
+# The user guide (docs/) against the code: the generated case, study and material references are
+# up to date, and their keys are exactly those the readers accept.
 sphield_add_tests(sphield-tests-docs
   TIERS unit
-  SOURCES test_user_guide.cpp
-  LIBS sphield::core sphield::studies)
+  SOURCES test_user_guide.cpp test_references.cpp
+  LIBS sphield::core sphield::studies sphield::solver)
