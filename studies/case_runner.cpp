@@ -102,94 +102,81 @@ int read_attempts(const fs::path& study_directory, const std::string& id) {
   return read_attempts_file(study_directory / "cases" / id);
 }
 
-CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
-  CaseResult r;
-  r.id = spec.id;
-  r.diameter_m = spec.diameter_m;
-  r.velocity_m_s = spec.velocity_m_s;
-  r.angle_rad = spec.angle_rad;
-  r.threads = config.threads;
+namespace {
+
+/// Makes the case directory and counts the attempt; clears what an interrupted attempt left
+/// (result.json cannot be there: it is final). False (r failed, message set) when it cannot.
+bool prepare_case_directory(const fs::path& dir, const CaseSpec& spec, const RunnerConfig& config,
+                            CaseResult& r) {
   const bool own_directory = !config.case_directory.empty();
-  r.directory = own_directory ? config.case_directory.string() : "cases/" + spec.id;
-  r.host = host_name();
-  const fs::path dir =
-      own_directory ? config.case_directory : config.study_directory / "cases" / spec.id;
   try {
     fs::create_directories(dir);
     r.attempts =
         (own_directory ? read_attempts_file(dir) : read_attempts(config.study_directory, spec.id)) +
         1;
     write_file_atomically(dir / "attempts", std::to_string(r.attempts) + "\n");
-    // Clear what an interrupted attempt left (result.json cannot be here: it is final).
     for (const auto& entry : fs::directory_iterator(dir)) {
       if (entry.path().filename() != "attempts") fs::remove_all(entry.path());
     }
   } catch (const std::exception& e) {
     r.verdict = Verdict::failed;
     r.message = std::string("cannot prepare the case directory: ") + e.what();
-    return r;
+    return false;
   }
-  const CaseCommands cmd = case_commands(spec, config);
-  const std::string threads = std::to_string(config.threads);
-  write_file_atomically(dir / "command.txt",
-                        command_line(config.toolchain.layout, cmd.layout) + "\n" +
-                            command_line(config.toolchain.solve, cmd.solve) + "\n" +
-                            command_line(config.toolchain.post, cmd.post) + "\n");
-  struct Stage {
-    const char* name;
-    const fs::path* exe;
-    const std::vector<std::string>* args;
-  };
-  const Stage stages[] = {{"layout", &config.toolchain.layout, &cmd.layout},
-                          {"solve", &config.toolchain.solve, &cmd.solve},
-                          {"post", &config.toolchain.post, &cmd.post}};
-  auto run_stage = [&](const char* name, const fs::path& exe,
-                       const std::vector<std::string>& args) {
-    ProcessSpec p;
-    p.executable = exe;
-    p.arguments = args;
-    p.working_directory = dir;
-    p.log_file = dir / (std::string(name) + ".log");
-    p.environment = {{"OMP_NUM_THREADS", threads}};
-    if (config.on_stage) config.on_stage(name, p.log_file);
-    const ProcessResult pr = run_process(p);
-    r.wall_seconds += pr.wall_seconds;
-    if (!pr.ok()) {
-      r.verdict = Verdict::failed;
-      r.message = fmt::format("{}: {} (see {}/{}.log)", exe.filename().string(), pr.describe(),
-                              r.directory, name);
-      return false;
-    }
-    return true;
-  };
-  // Reads post.json into the verdict; false (verdict failed, message set) when it cannot.
-  auto evaluate = [&] {
-    try {
-      r.post = nlohmann::json::parse(read_text(dir / "run" / "post.json"));
-      const auto& perforated = r.post.at("perforated");
-      if (!perforated.is_boolean()) throw std::runtime_error("\"perforated\" is not a boolean");
-      r.verdict = perforated.get<bool>() ? Verdict::perforated : Verdict::not_perforated;
-      r.failure_mode = r.post.contains("failure_mode")
-                           ? r.post.at("failure_mode").get<std::string>()
-                           : (r.verdict == Verdict::perforated ? "perforation" : "none");
-      r.message.clear();
-    } catch (const std::exception& e) {
-      r.verdict = Verdict::failed;
-      r.failure_mode.clear();
-      r.message = std::string("cannot read ") + r.directory + "/run/post.json: " + e.what();
-      return false;
-    }
-    return true;
-  };
-  for (const auto& stage : stages) {
-    if (!run_stage(stage.name, *stage.exe, *stage.args)) return r;
+  return true;
+}
+
+/// Runs one stage (a toolchain binary) in the case directory, its output in NAME.log. False
+/// (r failed, message set) when it does not exit 0.
+bool run_stage(CaseResult& r, const fs::path& dir, const RunnerConfig& config,
+               const std::string& name, const fs::path& exe, const std::vector<std::string>& args) {
+  ProcessSpec p;
+  p.executable = exe;
+  p.arguments = args;
+  p.working_directory = dir;
+  p.log_file = dir / (name + ".log");
+  p.environment = {{"OMP_NUM_THREADS", std::to_string(config.threads)}};
+  if (config.on_stage) config.on_stage(name, p.log_file);
+  const ProcessResult pr = run_process(p);
+  r.wall_seconds += pr.wall_seconds;
+  if (!pr.ok()) {
+    r.verdict = Verdict::failed;
+    r.message = fmt::format("{}: {} (see {}/{}.log)", exe.filename().string(), pr.describe(),
+                            r.directory, name);
+    return false;
   }
-  if (!evaluate()) return r;
-  // Debris still on its way when the run ended: continue the run from its last checkpoint with a
-  // later end time (the leading edge's distance to the rear wall at its speed, plus the study's
-  // after-arrival time), up to config.max_extensions times.
+  return true;
+}
+
+/// Reads post.json into the verdict; false (verdict failed, message set) when it cannot.
+bool evaluate_post(CaseResult& r, const fs::path& dir) {
+  try {
+    r.post = nlohmann::json::parse(read_text(dir / "run" / "post.json"));
+    const auto& perforated = r.post.at("perforated");
+    if (!perforated.is_boolean()) throw std::runtime_error("\"perforated\" is not a boolean");
+    r.verdict = perforated.get<bool>() ? Verdict::perforated : Verdict::not_perforated;
+    r.failure_mode = r.post.contains("failure_mode")
+                         ? r.post.at("failure_mode").get<std::string>()
+                         : (r.verdict == Verdict::perforated ? "perforation" : "none");
+    r.message.clear();
+  } catch (const std::exception& e) {
+    r.verdict = Verdict::failed;
+    r.failure_mode.clear();
+    r.message = std::string("cannot read ") + r.directory + "/run/post.json: " + e.what();
+    return false;
+  }
+  return true;
+}
+
+/// Debris still on its way when the run ended: continues the run from its last checkpoint with
+/// a later end time (the leading edge's distance to the rear wall at its speed, plus the
+/// study's after-arrival time), up to config.max_extensions times; past them the case fails
+/// with the reason (a run that ends before its verdict is decided is not a "held").
+void continue_until_decided(CaseResult& r, const fs::path& dir, const CaseSpec& spec,
+                            const RunnerConfig& config, const CaseCommands& cmd) {
   const double rear_wall_front_m =
       spec.rear_wall_front_m > 0 ? spec.rear_wall_front_m : config.rear_wall_front_m;
+  const std::string threads = std::to_string(config.threads);
   for (int extension = 1; r.verdict == Verdict::not_perforated && rear_wall_front_m > 0;
        ++extension) {
     const auto why = inconclusive_reason(r.post, rear_wall_front_m);
@@ -208,7 +195,7 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
     } catch (const std::exception& e) {
       r.verdict = Verdict::failed;
       r.message = std::string("cannot read ") + r.directory + "/run/summary.json: " + e.what();
-      return r;
+      return;
     }
     const double position = r.post["debris_cloud"]["leading_edge_position_m"].get<double>();
     const double speed = r.post["debris_cloud"]["leading_edge_velocity_m_s"].get<double>();
@@ -225,11 +212,38 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
           << command_line(config.toolchain.solve, solve) << "\n"
           << command_line(config.toolchain.post, cmd.post) << "\n";
     }
-    if (!run_stage(("solve-" + tag).c_str(), config.toolchain.solve, solve)) return r;
-    if (!run_stage(("post-" + tag).c_str(), config.toolchain.post, cmd.post)) return r;
-    if (!evaluate()) return r;
+    if (!run_stage(r, dir, config, "solve-" + tag, config.toolchain.solve, solve)) return;
+    if (!run_stage(r, dir, config, "post-" + tag, config.toolchain.post, cmd.post)) return;
+    if (!evaluate_post(r, dir)) return;
     r.extensions = extension;
   }
+}
+
+}  // namespace
+
+CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
+  CaseResult r;
+  r.id = spec.id;
+  r.diameter_m = spec.diameter_m;
+  r.velocity_m_s = spec.velocity_m_s;
+  r.angle_rad = spec.angle_rad;
+  r.threads = config.threads;
+  const bool own_directory = !config.case_directory.empty();
+  r.directory = own_directory ? config.case_directory.string() : "cases/" + spec.id;
+  r.host = host_name();
+  const fs::path dir =
+      own_directory ? config.case_directory : config.study_directory / "cases" / spec.id;
+  if (!prepare_case_directory(dir, spec, config, r)) return r;
+  const CaseCommands cmd = case_commands(spec, config);
+  write_file_atomically(dir / "command.txt",
+                        command_line(config.toolchain.layout, cmd.layout) + "\n" +
+                            command_line(config.toolchain.solve, cmd.solve) + "\n" +
+                            command_line(config.toolchain.post, cmd.post) + "\n");
+  if (!run_stage(r, dir, config, "layout", config.toolchain.layout, cmd.layout)) return r;
+  if (!run_stage(r, dir, config, "solve", config.toolchain.solve, cmd.solve)) return r;
+  if (!run_stage(r, dir, config, "post", config.toolchain.post, cmd.post)) return r;
+  if (!evaluate_post(r, dir)) return r;
+  continue_until_decided(r, dir, spec, config, cmd);
   return r;
 }
 

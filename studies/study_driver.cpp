@@ -172,6 +172,68 @@ nlohmann::json ble_validity_json(const StudyDefinition& study) {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json search_json(const SearchSettings& s) {
+  return {{"relative_tolerance", s.relative_tolerance},
+          {"lower_factor", s.lower_factor},
+          {"upper_factor", s.upper_factor},
+          {"widening_factor", s.widening_factor},
+          {"max_runs", s.max_runs},
+          {"diameters_per_round", s.diameters_per_round},
+          {"min_diameter_m", s.min_diameter_m},
+          {"max_diameter_m",
+           std::isfinite(s.max_diameter_m) ? nlohmann::json(s.max_diameter_m) : nlohmann::json()},
+          {"converged_when", "(upper - lower) <= relative_tolerance * sqrt(lower * upper)"}};
+}
+
+nlohmann::json ble_json(const StudyDefinition& study) {
+  nlohmann::json j = {
+      {"model", study.has_ble ? nlohmann::json(ble_name(study.ble)) : nlohmann::json()},
+      {"source", study.has_ble ? nlohmann::json(ble_source(study.ble)) : nlohmann::json()},
+      {"projectile_density_kg_m3", study.projectile_density_kg_m3},
+      {"shield",
+       {{"bumper_thickness_m", study.shield.bumper_thickness_m},
+        {"bumper_density_kg_m3", study.shield.bumper_density_kg_m3},
+        {"intermediate_areal_density_kg_m2", study.shield.intermediate_areal_density_kg_m2},
+        {"standoff_m", study.shield.standoff_m},
+        {"rear_wall_thickness_m", study.shield.rear_wall_thickness_m},
+        {"rear_wall_density_kg_m3", study.shield.rear_wall_density_kg_m3},
+        {"rear_wall_yield_pa", study.shield.rear_wall_yield_pa}}}};
+  j["parameters"] = study.has_ble ? ble_parameters_json(study) : nlohmann::json();
+  j["validity"] = study.has_ble ? ble_validity_json(study) : nlohmann::json();
+  return j;
+}
+
+nlohmann::json point_json(const StudyDefinition& study, const PointOutcome& p) {
+  nlohmann::json inv = nlohmann::json::array();
+  for (const auto& i : p.inversions) {
+    inv.push_back({{"perforated_diameter_m", i.perforated_diameter_m},
+                   {"not_perforated_diameter_m", i.not_perforated_diameter_m}});
+  }
+  auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json();
+  };
+  return {{"velocity_m_s", p.velocity_m_s},
+          {"angle_deg", p.angle_rad * rad_to_deg},
+          {"ble_diameter_m", study.has_ble ? nlohmann::json(p.ble_diameter_m) : nlohmann::json()},
+          {"ble_regime", study.has_ble ? nlohmann::json(std::string(to_string(
+                                             regime(study.ble, p.velocity_m_s, p.angle_rad))))
+                                       : nlohmann::json()},
+          {"status", p.status},
+          {"critical_diameter_m", opt(p.bracket.critical_diameter_m())},
+          {"lower_m", opt(p.bracket.lower_m)},
+          {"upper_m", opt(p.bracket.upper_m)},
+          {"relative_width", opt(p.bracket.relative_width())},
+          {"rounds", p.rounds},
+          {"runs", p.run_ids.size()},
+          {"non_monotonic", !p.inversions.empty()},
+          {"inversions", inv},
+          {"run_ids", p.run_ids}};
+}
+
+}  // namespace
+
 nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outcome,
                           const DriverOptions& options) {
   nlohmann::json j;
@@ -190,74 +252,22 @@ nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outc
                      {"base_spacing_m", study.base_case.spacing_m}};
   j["case_set"] = study.case_overrides;
   j["executor"] = options.executor_description;
-  if (study.mode == StudyMode::bisection) {
-    const SearchSettings& s = study.search;
-    j["search"] = {
-        {"relative_tolerance", s.relative_tolerance},
-        {"lower_factor", s.lower_factor},
-        {"upper_factor", s.upper_factor},
-        {"widening_factor", s.widening_factor},
-        {"max_runs", s.max_runs},
-        {"diameters_per_round", s.diameters_per_round},
-        {"min_diameter_m", s.min_diameter_m},
-        {"max_diameter_m",
-         std::isfinite(s.max_diameter_m) ? nlohmann::json(s.max_diameter_m) : nlohmann::json()},
-        {"converged_when", "(upper - lower) <= relative_tolerance * sqrt(lower * upper)"}};
-  }
+  if (study.mode == StudyMode::bisection) j["search"] = search_json(study.search);
   j["critical_diameter_rule"] =
       "geometric mid of the final bracket, sqrt(lower * upper); lower = largest diameter that held "
       "below "
       "upper = smallest diameter that perforated (failure = perforation or detached spall)";
-  j["ble"] = {{"model", study.has_ble ? nlohmann::json(ble_name(study.ble)) : nlohmann::json()},
-              {"source", study.has_ble ? nlohmann::json(ble_source(study.ble)) : nlohmann::json()},
-              {"projectile_density_kg_m3", study.projectile_density_kg_m3},
-              {"shield",
-               {{"bumper_thickness_m", study.shield.bumper_thickness_m},
-                {"bumper_density_kg_m3", study.shield.bumper_density_kg_m3},
-                {"intermediate_areal_density_kg_m2", study.shield.intermediate_areal_density_kg_m2},
-                {"standoff_m", study.shield.standoff_m},
-                {"rear_wall_thickness_m", study.shield.rear_wall_thickness_m},
-                {"rear_wall_density_kg_m3", study.shield.rear_wall_density_kg_m3},
-                {"rear_wall_yield_pa", study.shield.rear_wall_yield_pa}}}};
-  j["ble"]["parameters"] = study.has_ble ? ble_parameters_json(study) : nlohmann::json();
-  j["ble"]["validity"] = study.has_ble ? ble_validity_json(study) : nlohmann::json();
+  j["ble"] = ble_json(study);
   nlohmann::json points = nlohmann::json::array();
   bool any_inversion = false;
   for (const auto& p : outcome.points) {
-    nlohmann::json inv = nlohmann::json::array();
-    for (const auto& i : p.inversions) {
-      inv.push_back({{"perforated_diameter_m", i.perforated_diameter_m},
-                     {"not_perforated_diameter_m", i.not_perforated_diameter_m}});
-    }
     any_inversion = any_inversion || !p.inversions.empty();
-    auto opt = [](const std::optional<double>& v) {
-      return v ? nlohmann::json(*v) : nlohmann::json();
-    };
-    points.push_back(
-        {{"velocity_m_s", p.velocity_m_s},
-         {"angle_deg", p.angle_rad * rad_to_deg},
-         {"ble_diameter_m", study.has_ble ? nlohmann::json(p.ble_diameter_m) : nlohmann::json()},
-         {"ble_regime", study.has_ble ? nlohmann::json(std::string(to_string(
-                                            regime(study.ble, p.velocity_m_s, p.angle_rad))))
-                                      : nlohmann::json()},
-         {"status", p.status},
-         {"critical_diameter_m", opt(p.bracket.critical_diameter_m())},
-         {"lower_m", opt(p.bracket.lower_m)},
-         {"upper_m", opt(p.bracket.upper_m)},
-         {"relative_width", opt(p.bracket.relative_width())},
-         {"rounds", p.rounds},
-         {"runs", p.run_ids.size()},
-         {"non_monotonic", !p.inversions.empty()},
-         {"inversions", inv},
-         {"run_ids", p.run_ids}});
+    points.push_back(point_json(study, p));
   }
   j["points"] = points;
   j["non_monotonic"] = any_inversion;
   nlohmann::json runs = nlohmann::json::array();
-  for (const auto& r : outcome.runs) {
-    nlohmann::json e = to_json(r);
-    runs.push_back(e);
-  }
+  for (const auto& r : outcome.runs) runs.push_back(to_json(r));
   j["runs"] = runs;
   j["totals"] = {{"runs", outcome.runs.size()},
                  {"kept_from_earlier", outcome.kept},
@@ -275,14 +285,10 @@ nlohmann::json study_json(const StudyDefinition& study, const StudyOutcome& outc
   return j;
 }
 
-StudyOutcome run_study(const StudyDefinition& study, Executor& executor,
-                       const DriverOptions& options) {
-  const auto start = Clock::now();
-  const fs::path out = options.output_directory;
-  fs::create_directories(out / "cases");
-  const detail::DirectoryLock lock(out, "sphield-study");
+namespace {
 
-  // A resumed study must have the same case definition.
+/// Claims OUT/ for this study: a resumed study must have the same case definition and sweep.
+void prepare_study_directory(const fs::path& out, const StudyDefinition& study) {
   const fs::path definition_file = out / "case-definition.txt";
   const std::string definition = study.case_definition();
   if (fs::exists(definition_file)) {
@@ -314,141 +320,176 @@ StudyOutcome run_study(const StudyDefinition& study, Executor& executor,
     write_file_atomically(sweep_file, sweep);
   }
   write_file_atomically(out / "study.toml", study.resolved_toml);
+}
 
-  std::vector<Point> points;
-  for (double v : study.velocities_m_s) {
-    for (double a : study.angles_rad) points.emplace_back(study, v, a);
+/// One study's points, the cases in flight, and the outputs rewritten as results arrive.
+class StudyRun {
+ public:
+  StudyRun(const StudyDefinition& study, Executor& executor, const DriverOptions& options)
+      : study_(study), executor_(executor), options_(options), out_(options.output_directory) {
+    for (double v : study.velocities_m_s) {
+      for (double a : study.angles_rad) points_.emplace_back(study, v, a);
+    }
   }
-  StudyOutcome outcome;
+
+  StudyOutcome run() {
+    log_start();
+    for (std::size_t i = 0; i < points_.size(); ++i) advance(i);
+    write_outputs();
+    progress();
+    auto last_progress = Clock::now();
+    while (!pending_.empty()) {
+      const std::vector<CaseResult> results = executor_.collect(std::chrono::milliseconds(500));
+      for (const CaseResult& r : results) take_result(r);
+      if (!results.empty()) write_outputs();
+      const auto now = Clock::now();
+      if (!results.empty() || std::chrono::duration<double>(now - last_progress).count() >=
+                                  options_.progress_interval_s) {
+        progress();
+        last_progress = now;
+      }
+    }
+    write_outputs();
+    log_end();
+    return outcome_;
+  }
+
+ private:
   struct Pending {
     std::size_t point;
     double diameter;
   };
-  std::map<std::string, Pending> pending;
-  double session_case_seconds = 0;
-  int session_cases = 0;
 
-  auto accept = [&](std::size_t pi, double d, const CaseResult& r) {
-    points[pi].record(d, r.verdict,
-                      r.failure_mode.empty() ? failure_mode_default(r.verdict) : r.failure_mode);
-    outcome.runs.push_back(r);
-    if (r.verdict == Verdict::failed) ++outcome.failed;
-  };
+  void accept(std::size_t pi, double d, const CaseResult& r) {
+    points_[pi].record(d, r.verdict,
+                       r.failure_mode.empty() ? failure_mode_default(r.verdict) : r.failure_mode);
+    outcome_.runs.push_back(r);
+    if (r.verdict == Verdict::failed) ++outcome_.failed;
+  }
 
   // Submits the point's next round; rounds whose cases are all finished already are taken
   // from their result.json files at once.
-  auto advance = [&](std::size_t pi) {
-    Point& p = points[pi];
+  void advance(std::size_t pi) {
+    Point& p = points_[pi];
     while (true) {
       const std::vector<double> round = p.next_round();  // the open round, or a new one
       if (round.empty()) return;                         // the point is finished
       bool submitted = false;
       for (double d : round) {
         const std::string id = case_id(p.velocity(), p.angle(), d);
-        if (pending.contains(id)) {
+        if (pending_.contains(id)) {
           submitted = true;
           continue;
         }
         if (std::find(p.run_ids.begin(), p.run_ids.end(), id) == p.run_ids.end())
           p.run_ids.push_back(id);
-        std::optional<CaseResult> stored = load_result(out, id);
-        if (stored && !(options.retry_failed && stored->verdict == Verdict::failed)) {
-          ++outcome.kept;
+        std::optional<CaseResult> stored = load_result(out_, id);
+        if (stored && !(options_.retry_failed && stored->verdict == Verdict::failed)) {
+          ++outcome_.kept;
           accept(pi, d, *stored);
           continue;
         }
-        pending[id] = {pi, d};
-        executor.submit({id,
-                         d,
-                         p.velocity(),
-                         p.angle(),
-                         study.case_overrides_for(d, p.velocity(), p.angle()),
-                         {},
-                         0});
+        pending_[id] = {pi, d};
+        executor_.submit({id,
+                          d,
+                          p.velocity(),
+                          p.angle(),
+                          study_.case_overrides_for(d, p.velocity(), p.angle()),
+                          {},
+                          0});
         submitted = true;
       }
       if (submitted) return;
     }
-  };
+  }
 
-  auto finished_points = [&] {
-    return std::count_if(points.begin(), points.end(), [](const Point& p) { return p.finished(); });
-  };
-  auto snapshot = [&] {
-    outcome.points.clear();
-    for (const auto& p : points) outcome.points.push_back(p.outcome());
-    outcome.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  };
-  auto write_outputs = [&] {
-    snapshot();
-    write_file_atomically(out / "curve.csv", curve_csv(outcome));
-    write_file_atomically(out / "study.json", study_json(study, outcome, options).dump(2) + "\n");
-  };
-  auto progress = [&] {
-    if (options.log == nullptr) return;
-    int remaining = 0;
-    for (const auto& p : points) remaining += p.remaining_estimate();
-    remaining = std::max(remaining, executor.running() + executor.queued());
-    const double mean = session_cases > 0 ? session_case_seconds / session_cases : NAN;
-    const double eta = mean * remaining / std::max(1, executor.slots());
-    *options.log << fmt::format(
-                        "study {}: {} done ({} kept, {} failed), {} running, {} queued; points "
-                        "{}/{} finished; ETA ~{}\n",
-                        study.name, outcome.runs.size(), outcome.kept, outcome.failed,
-                        executor.running(), executor.queued(), finished_points(), points.size(),
-                        pending.empty() ? std::string("0s") : detail::duration_text(eta))
-                 << std::flush;
-  };
+  void take_result(const CaseResult& r) {
+    const auto it = pending_.find(r.id);
+    if (it == pending_.end())
+      throw std::logic_error("study: result for a case that was not submitted: " + r.id);
+    const Pending pd = it->second;
+    pending_.erase(it);
+    store_result(out_, r);
+    ++outcome_.ran;
+    ++session_cases_;
+    session_case_seconds_ += r.wall_seconds;
+    if (options_.log != nullptr) {
+      *options_.log << fmt::format(
+          "  {} {}{}{} ({:.1f} s{})\n", r.id, to_string(r.verdict),
+          r.failure_mode.empty() || r.verdict == Verdict::failed ? "" : " / " + r.failure_mode,
+          r.message.empty() ? "" : ": " + r.message, r.wall_seconds,
+          r.attempts > 1 ? fmt::format(", attempt {}", r.attempts) : "");
+    }
+    accept(pd.point, pd.diameter, r);
+    advance(pd.point);
+  }
 
-  if (options.log != nullptr) {
-    *options.log << fmt::format(
+  void write_outputs() {
+    outcome_.points.clear();
+    for (const auto& p : points_) outcome_.points.push_back(p.outcome());
+    outcome_.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    write_file_atomically(out_ / "curve.csv", curve_csv(outcome_));
+    write_file_atomically(out_ / "study.json",
+                          study_json(study_, outcome_, options_).dump(2) + "\n");
+  }
+
+  void log_start() const {
+    if (options_.log == nullptr) return;
+    *options_.log << fmt::format(
         "study {}: {} point(s) ({} velocities x {} angles), mode {}, {}, {} diameter(s) per round, "
         "output {}\n",
-        study.name, points.size(), study.velocities_m_s.size(), study.angles_rad.size(),
-        to_string(study.mode), executor.describe(), study.search.diameters_per_round, out.string());
+        study_.name, points_.size(), study_.velocities_m_s.size(), study_.angles_rad.size(),
+        to_string(study_.mode), executor_.describe(), study_.search.diameters_per_round,
+        out_.string());
   }
-  for (std::size_t i = 0; i < points.size(); ++i) advance(i);
-  write_outputs();
-  progress();
-  auto last_progress = Clock::now();
-  while (!pending.empty()) {
-    const std::vector<CaseResult> results = executor.collect(std::chrono::milliseconds(500));
-    for (const CaseResult& r : results) {
-      const auto it = pending.find(r.id);
-      if (it == pending.end())
-        throw std::logic_error("study: result for a case that was not submitted: " + r.id);
-      const Pending pd = it->second;
-      pending.erase(it);
-      store_result(out, r);
-      ++outcome.ran;
-      ++session_cases;
-      session_case_seconds += r.wall_seconds;
-      if (options.log != nullptr) {
-        *options.log << fmt::format(
-            "  {} {}{}{} ({:.1f} s{})\n", r.id, to_string(r.verdict),
-            r.failure_mode.empty() || r.verdict == Verdict::failed ? "" : " / " + r.failure_mode,
-            r.message.empty() ? "" : ": " + r.message, r.wall_seconds,
-            r.attempts > 1 ? fmt::format(", attempt {}", r.attempts) : "");
-      }
-      accept(pd.point, pd.diameter, r);
-      advance(pd.point);
-    }
-    if (!results.empty()) write_outputs();
-    const auto now = Clock::now();
-    if (!results.empty() ||
-        std::chrono::duration<double>(now - last_progress).count() >= options.progress_interval_s) {
-      progress();
-      last_progress = now;
-    }
+
+  void progress() const {
+    if (options_.log == nullptr) return;
+    int remaining = 0;
+    for (const auto& p : points_) remaining += p.remaining_estimate();
+    remaining = std::max(remaining, executor_.running() + executor_.queued());
+    const double mean = session_cases_ > 0 ? session_case_seconds_ / session_cases_ : NAN;
+    const double eta = mean * remaining / std::max(1, executor_.slots());
+    const auto finished =
+        std::count_if(points_.begin(), points_.end(), [](const Point& p) { return p.finished(); });
+    *options_.log << fmt::format(
+                         "study {}: {} done ({} kept, {} failed), {} running, {} queued; points "
+                         "{}/{} finished; ETA ~{}\n",
+                         study_.name, outcome_.runs.size(), outcome_.kept, outcome_.failed,
+                         executor_.running(), executor_.queued(), finished, points_.size(),
+                         pending_.empty() ? std::string("0s") : detail::duration_text(eta))
+                  << std::flush;
   }
-  write_outputs();
-  if (options.log != nullptr) {
-    *options.log << fmt::format(
+
+  void log_end() const {
+    if (options_.log == nullptr) return;
+    *options_.log << fmt::format(
         "study {}: finished, {} runs ({} kept, {} run now, {} failed) in {}; curve in {}\n",
-        study.name, outcome.runs.size(), outcome.kept, outcome.ran, outcome.failed,
-        detail::duration_text(outcome.wall_seconds), (out / "curve.csv").string());
+        study_.name, outcome_.runs.size(), outcome_.kept, outcome_.ran, outcome_.failed,
+        detail::duration_text(outcome_.wall_seconds), (out_ / "curve.csv").string());
   }
-  return outcome;
+
+  const StudyDefinition& study_;
+  Executor& executor_;
+  const DriverOptions& options_;
+  fs::path out_;
+  Clock::time_point start_ = Clock::now();
+  std::vector<Point> points_;
+  StudyOutcome outcome_;
+  std::map<std::string, Pending> pending_;
+  double session_case_seconds_ = 0;
+  int session_cases_ = 0;
+};
+
+}  // namespace
+
+StudyOutcome run_study(const StudyDefinition& study, Executor& executor,
+                       const DriverOptions& options) {
+  const fs::path out = options.output_directory;
+  fs::create_directories(out / "cases");
+  const detail::DirectoryLock lock(out, "sphield-study");
+  prepare_study_directory(out, study);
+  return StudyRun(study, executor, options).run();
 }
 
 }  // namespace sphield::studies
