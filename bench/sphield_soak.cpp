@@ -201,111 +201,141 @@ struct Mutator {
     return true;
   }
 
+  // Replace a value by a hostile one.
+  void replace_value(std::vector<std::string>& lines, const std::vector<std::size_t>& assign) {
+    if (assign.empty()) return;
+    auto& l = lines[assign[pick(assign.size())]];
+    const std::string v = hostile_values[pick(hostile_values.size())];
+    l = l.substr(0, l.find('=') + 1) + " " + v;
+    applied.push_back("value:" + v);
+  }
+
+  // Change a quantity's number or unit.
+  void mutate_a_quantity(std::vector<std::string>& lines, const std::vector<std::size_t>& assign) {
+    if (assign.empty()) return;
+    for (int tries = 0; tries < 8; ++tries)
+      if (mutate_quantity(lines[assign[pick(assign.size())]])) return;
+  }
+
+  // Misspell a key.
+  void misspell_key(std::vector<std::string>& lines, const std::vector<std::size_t>& assign) {
+    if (assign.empty()) return;
+    auto& l = lines[assign[pick(assign.size())]];
+    const auto eq = l.find('=');
+    if (eq > 1) l[pick(eq - 1)] = static_cast<char>('a' + pick(26));
+    applied.push_back("key-typo");
+  }
+
+  // Delete a line.
+  void delete_line(std::vector<std::string>& lines) {
+    if (lines.empty()) return;
+    lines.erase(lines.begin() + static_cast<long>(pick(lines.size())));
+    applied.push_back("delete-line");
+  }
+
+  // Duplicate or move a line.
+  void move_line(std::vector<std::string>& lines) {
+    if (lines.size() < 2) return;
+    const auto from = pick(lines.size()), to = pick(lines.size());
+    const std::string l = lines[from];
+    if (chance(0.5)) lines.erase(lines.begin() + static_cast<long>(from));
+    lines.insert(lines.begin() + static_cast<long>(std::min(to, lines.size())), l);
+    applied.push_back("move-line");
+  }
+
+  // Rename, drop or add a table header.
+  void change_header(std::vector<std::string>& lines) {
+    std::vector<std::size_t> h;
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (!lines[i].empty() && lines[i][0] == '[') h.push_back(i);
+    const std::string nh = headers[pick(headers.size())];
+    if (!h.empty() && chance(0.7))
+      lines[h[pick(h.size())]] = nh;
+    else
+      lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), nh);
+    applied.push_back("header:" + nh);
+  }
+
+  // Copy or drop a [[layer]] block.
+  void copy_or_drop_layer(std::vector<std::string>& lines) {
+    std::vector<std::size_t> starts;
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (lines[i].rfind("[[layer]]", 0) == 0) starts.push_back(i);
+    if (starts.empty()) return;
+    const auto s = starts[pick(starts.size())];
+    auto e = s + 1;
+    while (e < lines.size() && (lines[e].empty() || lines[e][0] != '[')) ++e;
+    std::vector<std::string> block(lines.begin() + static_cast<long>(s),
+                                   lines.begin() + static_cast<long>(e));
+    if (chance(0.5)) {
+      lines.erase(lines.begin() + static_cast<long>(s), lines.begin() + static_cast<long>(e));
+      applied.push_back("drop-layer");
+    } else {
+      lines.insert(lines.begin() + static_cast<long>(e), block.begin(), block.end());
+      applied.push_back("copy-layer");
+    }
+  }
+
+  // Deep nesting.
+  void deep_nesting(std::vector<std::string>& lines) {
+    const std::size_t depth = std::vector<std::size_t>{10, 100, 1000, 40000}[pick(4)];
+    const bool table = chance(0.5);
+    std::string v = table ? std::string() : std::string(depth, '[') + std::string(depth, ']');
+    if (table) {
+      for (std::size_t i = 0; i < depth; ++i) v += "{a=";
+      v += "1";
+      for (std::size_t i = 0; i < depth; ++i) v += "}";
+    }
+    lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), "deep = " + v);
+    applied.push_back(fmt::format("nesting:{}", depth));
+  }
+
+  // Junk bytes or a very long line.
+  void junk_line(std::vector<std::string>& lines) {
+    std::string junk;
+    const std::size_t n = chance(0.2) ? 200000 : 1 + pick(40);
+    for (std::size_t i = 0; i < n; ++i) junk += static_cast<char>(pick(256));
+    lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), junk);
+    applied.push_back(fmt::format("junk:{}", n));
+  }
+
+  // Truncate.
+  void truncate(std::vector<std::string>& lines) {
+    if (lines.empty()) return;
+    const auto keep = pick(lines.size());
+    std::string& l = lines[keep];
+    l = l.substr(0, pick(l.size() + 1));
+    lines.resize(keep + 1);
+    applied.push_back("truncate");
+  }
+
   void mutate(std::vector<std::string>& lines) {
     const auto assign = assignments(lines);
     switch (pick(14)) {
       case 0:
       case 1:
-      case 2: {  // replace a value by a hostile one
-        if (assign.empty()) break;
-        auto& l = lines[assign[pick(assign.size())]];
-        const std::string v = hostile_values[pick(hostile_values.size())];
-        l = l.substr(0, l.find('=') + 1) + " " + v;
-        applied.push_back("value:" + v);
-        break;
-      }
+      case 2:
+        return replace_value(lines, assign);
       case 3:
       case 4:
-      case 5: {  // change a quantity's number or unit
-        if (assign.empty()) break;
-        for (int tries = 0; tries < 8; ++tries)
-          if (mutate_quantity(lines[assign[pick(assign.size())]])) break;
-        break;
-      }
-      case 6: {  // misspell a key
-        if (assign.empty()) break;
-        auto& l = lines[assign[pick(assign.size())]];
-        const auto eq = l.find('=');
-        if (eq > 1) l[pick(eq - 1)] = static_cast<char>('a' + pick(26));
-        applied.push_back("key-typo");
-        break;
-      }
-      case 7: {  // delete a line
-        if (lines.empty()) break;
-        lines.erase(lines.begin() + static_cast<long>(pick(lines.size())));
-        applied.push_back("delete-line");
-        break;
-      }
-      case 8: {  // duplicate or move a line
-        if (lines.size() < 2) break;
-        const auto from = pick(lines.size()), to = pick(lines.size());
-        const std::string l = lines[from];
-        if (chance(0.5)) lines.erase(lines.begin() + static_cast<long>(from));
-        lines.insert(lines.begin() + static_cast<long>(std::min(to, lines.size())), l);
-        applied.push_back("move-line");
-        break;
-      }
-      case 9: {  // rename, drop or add a table header
-        std::vector<std::size_t> h;
-        for (std::size_t i = 0; i < lines.size(); ++i)
-          if (!lines[i].empty() && lines[i][0] == '[') h.push_back(i);
-        const std::string nh = headers[pick(headers.size())];
-        if (!h.empty() && chance(0.7))
-          lines[h[pick(h.size())]] = nh;
-        else
-          lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), nh);
-        applied.push_back("header:" + nh);
-        break;
-      }
-      case 10: {  // copy or drop a [[layer]] block
-        std::vector<std::size_t> starts;
-        for (std::size_t i = 0; i < lines.size(); ++i)
-          if (lines[i].rfind("[[layer]]", 0) == 0) starts.push_back(i);
-        if (starts.empty()) break;
-        const auto s = starts[pick(starts.size())];
-        auto e = s + 1;
-        while (e < lines.size() && (lines[e].empty() || lines[e][0] != '[')) ++e;
-        std::vector<std::string> block(lines.begin() + static_cast<long>(s),
-                                       lines.begin() + static_cast<long>(e));
-        if (chance(0.5)) {
-          lines.erase(lines.begin() + static_cast<long>(s), lines.begin() + static_cast<long>(e));
-          applied.push_back("drop-layer");
-        } else {
-          lines.insert(lines.begin() + static_cast<long>(e), block.begin(), block.end());
-          applied.push_back("copy-layer");
-        }
-        break;
-      }
-      case 11: {  // deep nesting
-        const std::size_t depth = std::vector<std::size_t>{10, 100, 1000, 40000}[pick(4)];
-        const bool table = chance(0.5);
-        std::string v = table ? std::string() : std::string(depth, '[') + std::string(depth, ']');
-        if (table) {
-          for (std::size_t i = 0; i < depth; ++i) v += "{a=";
-          v += "1";
-          for (std::size_t i = 0; i < depth; ++i) v += "}";
-        }
-        lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), "deep = " + v);
-        applied.push_back(fmt::format("nesting:{}", depth));
-        break;
-      }
-      case 12: {  // junk bytes or a very long line
-        std::string junk;
-        const std::size_t n = chance(0.2) ? 200000 : 1 + pick(40);
-        for (std::size_t i = 0; i < n; ++i) junk += static_cast<char>(pick(256));
-        lines.insert(lines.begin() + static_cast<long>(pick(lines.size() + 1)), junk);
-        applied.push_back(fmt::format("junk:{}", n));
-        break;
-      }
-      default: {  // truncate
-        if (lines.empty()) break;
-        const auto keep = pick(lines.size());
-        std::string& l = lines[keep];
-        l = l.substr(0, pick(l.size() + 1));
-        lines.resize(keep + 1);
-        applied.push_back("truncate");
-        break;
-      }
+      case 5:
+        return mutate_a_quantity(lines, assign);
+      case 6:
+        return misspell_key(lines, assign);
+      case 7:
+        return delete_line(lines);
+      case 8:
+        return move_line(lines);
+      case 9:
+        return change_header(lines);
+      case 10:
+        return copy_or_drop_layer(lines);
+      case 11:
+        return deep_nesting(lines);
+      case 12:
+        return junk_line(lines);
+      default:
+        return truncate(lines);
     }
   }
 };
@@ -389,12 +419,7 @@ struct Tally {
   long done = 0;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "sphield-soak: mutated case files through sphield-layout and sphield-solve; counts "
-      "signals, time-outs and messages that break the one-line-error contract"};
+struct SoakOptions {
   std::string bin_dir, out_dir;
   std::vector<std::string> seed_files;
   long layout_runs = 10000, solve_runs = 2000;
@@ -403,143 +428,165 @@ int main(int argc, char** argv) {
   double layout_timeout = 60, solve_timeout = 120;
   double memory_gib = 4;
   long long max_particles = 200000;
-  app.add_option("--bin", bin_dir, "folder with sphield-layout and sphield-solve")->required();
-  app.add_option("--seeds", seed_files, "seed case files (TOML) to mutate")->required();
-  app.add_option("-o,--output", out_dir, "work folder (defects are kept under OUT/defects/)")
+};
+
+void add_options(CLI::App& app, SoakOptions& o) {
+  app.add_option("--bin", o.bin_dir, "folder with sphield-layout and sphield-solve")->required();
+  app.add_option("--seeds", o.seed_files, "seed case files (TOML) to mutate")->required();
+  app.add_option("-o,--output", o.out_dir, "work folder (defects are kept under OUT/defects/)")
       ->required();
-  app.add_option("--layout-runs", layout_runs,
+  app.add_option("--layout-runs", o.layout_runs,
                  "mutated cases through sphield-layout (default 10000)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--solve-runs", solve_runs,
+  app.add_option("--solve-runs", o.solve_runs,
                  "mutated cases through sphield-solve --max-steps 5 (default 2000)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--jobs", jobs, "parallel children, one thread each (default 2)")
+  app.add_option("--jobs", o.jobs, "parallel children, one thread each (default 2)")
       ->check(CLI::Range(1, 64));
-  app.add_option("--seed", seed, "random seed (default 1)");
-  app.add_option("--layout-timeout", layout_timeout, "seconds (default 60)")
+  app.add_option("--seed", o.seed, "random seed (default 1)");
+  app.add_option("--layout-timeout", o.layout_timeout, "seconds (default 60)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--solve-timeout", solve_timeout, "seconds (default 120)")
+  app.add_option("--solve-timeout", o.solve_timeout, "seconds (default 120)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--memory", memory_gib, "address-space cap per child, GiB (default 4)")
+  app.add_option("--memory", o.memory_gib, "address-space cap per child, GiB (default 4)")
       ->check(CLI::PositiveNumber);
   app.add_option(
-         "--max-particles", max_particles,
+         "--max-particles", o.max_particles,
          "case.max_particles given to both binaries with --set (default 200000): a legal but large "
          "case is refused at once instead of running into the time-out; 0 keeps the case's own "
          "limit")
       ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+}
 
-  const fs::path bin = fs::absolute(bin_dir), out = fs::absolute(out_dir);
-  for (const char* b : {"sphield-layout", "sphield-solve"}) {
-    if (!fs::exists(bin / b)) {
-      std::fprintf(stderr, "error: --bin %s: no %s there\n", bin.c_str(), b);
-      return 2;
-    }
+/// The soak's runs: run i mutates a seed case (seeded by the soak's seed and i) and feeds it to
+/// sphield-layout (the first layout_runs) or to sphield-layout then sphield-solve.
+class Soak {
+ public:
+  Soak(const SoakOptions& options, fs::path bin, fs::path out,
+       std::vector<std::pair<fs::path, std::string>> seeds)
+      : o_(options),
+        bin_(std::move(bin)),
+        out_(std::move(out)),
+        seeds_(std::move(seeds)),
+        memory_(static_cast<std::size_t>(options.memory_gib * (1ull << 30))),
+        total_(options.layout_runs + options.solve_runs) {
+    if (o_.max_particles > 0)
+      limit_ = {"--set", fmt::format("case.max_particles={}", o_.max_particles)};
   }
-  std::vector<std::pair<fs::path, std::string>> seeds;
-  for (const auto& f : seed_files) {
-    if (!fs::is_regular_file(f)) {
-      std::fprintf(stderr, "error: --seeds %s: not a file\n", f.c_str());
-      return 2;
-    }
-    seeds.emplace_back(fs::absolute(f), read_text(f));
-  }
-  fs::create_directories(out / "work");
-  fs::create_directories(out / "defects");
-  const auto memory = static_cast<std::size_t>(memory_gib * (1ull << 30));
-  const long total = layout_runs + solve_runs;
-  std::atomic<long> next{0};
-  Tally tally;
-  const auto start = std::chrono::steady_clock::now();
 
-  auto one_run = [&](long i) {
-    const bool solve = i >= layout_runs;
-    Mutator m{std::mt19937_64(seed * 1000003ull + static_cast<std::uint64_t>(i)), {}};
-    const auto& [seed_path, seed_text] = seeds[m.pick(seeds.size())];
+  [[nodiscard]] long total() const { return total_; }
+  [[nodiscard]] const Tally& tally() const { return tally_; }
+
+  void run(long i) {
+    Mutator m{std::mt19937_64(o_.seed * 1000003ull + static_cast<std::uint64_t>(i)), {}};
+    const auto& [seed_path, seed_text] = seeds_[m.pick(seeds_.size())];
     auto lines = split_lines(seed_text);
     const std::size_t count = m.chance(0.6) ? 1 : m.chance(0.6) ? 2 : 3 + m.pick(2);
     for (std::size_t k = 0; k < count; ++k) m.mutate(lines);
-    const fs::path dir = out / "work" / std::to_string(i);
+    const fs::path dir = out_ / "work" / std::to_string(i);
     fs::create_directories(dir);
     // A case reads its materials from SPHIELD_MATERIALS and meshes relative to itself: the
     // mutated case sits in its own folder, the seed's name kept for the messages.
     write_text(dir / "case.toml", join_lines(lines));
-    std::vector<std::string> layout_cmd = {(bin / "sphield-layout").string(), "case.toml", "-o",
-                                           "layout.h5", "--quiet"};
-    std::vector<std::string> limit;
-    if (max_particles > 0) limit = {"--set", fmt::format("case.max_particles={}", max_particles)};
-    layout_cmd.insert(layout_cmd.end(), limit.begin(), limit.end());
-    std::string defect, step = "layout";
-    Outcome o;
-    if (!solve) {
-      o = run_child(layout_cmd, dir, layout_timeout, memory);
-      defect = judge(o, false);
-    } else {
-      // Half the solves run on the mutated case's own layout, half on the seed's layout (a case
-      // that contradicts its layout must be refused, not run).
-      const bool own_layout = m.chance(0.5);
-      if (!own_layout) write_text(dir / "seed.toml", seed_text);
-      std::vector<std::string> lc = layout_cmd;
-      lc[1] = own_layout ? "case.toml" : "seed.toml";
-      o = run_child(lc, dir, layout_timeout, memory);
-      defect = judge(o, false);
-      if (defect.empty() && o.exit_code == 0) {
-        step = "solve";
-        std::vector<std::string> solve_cmd = {(bin / "sphield-solve").string(),
-                                              "case.toml",
-                                              "--layout",
-                                              "layout.h5",
-                                              "-o",
-                                              "run",
-                                              "--max-steps",
-                                              "5",
-                                              "--threads",
-                                              "1",
-                                              "--quiet",
-                                              "--no-vtk"};
-        solve_cmd.insert(solve_cmd.end(), limit.begin(), limit.end());
-        o = run_child(solve_cmd, dir, solve_timeout, memory);
-        defect = judge(o, true);
-      }
-    }
-    const std::string key = defect.empty() ? fmt::format("{} exit {}", step, o.exit_code)
-                                           : fmt::format("{} DEFECT: {}", step, defect);
-    if (!defect.empty()) {
-      const fs::path keep = out / "defects" / std::to_string(i);
-      fs::create_directories(keep);
-      for (const char* f : {"case.toml", "seed.toml", "stderr.txt"})
-        if (fs::exists(dir / f))
-          fs::copy_file(dir / f, keep / f, fs::copy_options::overwrite_existing);
-      std::string applied;
-      for (const auto& a : m.applied) applied += a + "\n";
-      write_text(keep / "what.txt", fmt::format("seed {}\nstep {}\ndefect {}\nmutations:\n{}",
-                                                seed_path.string(), step, defect, applied));
-    }
+    Verdict v = i >= o_.layout_runs ? layout_then_solve(dir, m, seed_text) : layout_only(dir);
+    if (!v.defect.empty()) keep_defect(i, dir, seed_path, v, m.applied);
     std::error_code ec;
     fs::remove_all(dir, ec);
-    std::lock_guard lock(tally.m);
-    ++tally.by_outcome[key];
-    if (!defect.empty()) ++tally.defects;
-    ++tally.done;
-    if (tally.done % 100 == 0 || tally.done == total) {
-      const double t =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "soak: %ld / %ld runs, %ld defects, %.0f s (ETA %.0f s)\n", tally.done,
-                   total, tally.defects, t,
-                   t / static_cast<double>(tally.done) * static_cast<double>(total - tally.done));
-    }
+    count_outcome(v);
+  }
+
+ private:
+  struct Verdict {
+    std::string defect, step = "layout";
+    Outcome outcome;
   };
 
-  std::vector<std::thread> workers;
-  for (int w = 0; w < jobs; ++w)
-    workers.emplace_back([&] {
-      for (long i = next++; i < total; i = next++) one_run(i);
-    });
-  for (auto& w : workers) w.join();
+  [[nodiscard]] std::vector<std::string> layout_command(const char* case_file) const {
+    std::vector<std::string> cmd = {(bin_ / "sphield-layout").string(), case_file, "-o",
+                                    "layout.h5", "--quiet"};
+    cmd.insert(cmd.end(), limit_.begin(), limit_.end());
+    return cmd;
+  }
 
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Verdict layout_only(const fs::path& dir) const {
+    Verdict v;
+    v.outcome = run_child(layout_command("case.toml"), dir, o_.layout_timeout, memory_);
+    v.defect = judge(v.outcome, false);
+    return v;
+  }
+
+  // Half the solves run on the mutated case's own layout, half on the seed's layout (a case
+  // that contradicts its layout must be refused, not run).
+  Verdict layout_then_solve(const fs::path& dir, Mutator& m, const std::string& seed_text) const {
+    const bool own_layout = m.chance(0.5);
+    if (!own_layout) write_text(dir / "seed.toml", seed_text);
+    Verdict v;
+    v.outcome = run_child(layout_command(own_layout ? "case.toml" : "seed.toml"), dir,
+                          o_.layout_timeout, memory_);
+    v.defect = judge(v.outcome, false);
+    if (!v.defect.empty() || v.outcome.exit_code != 0) return v;
+    v.step = "solve";
+    std::vector<std::string> solve_cmd = {(bin_ / "sphield-solve").string(),
+                                          "case.toml",
+                                          "--layout",
+                                          "layout.h5",
+                                          "-o",
+                                          "run",
+                                          "--max-steps",
+                                          "5",
+                                          "--threads",
+                                          "1",
+                                          "--quiet",
+                                          "--no-vtk"};
+    solve_cmd.insert(solve_cmd.end(), limit_.begin(), limit_.end());
+    v.outcome = run_child(solve_cmd, dir, o_.solve_timeout, memory_);
+    v.defect = judge(v.outcome, true);
+    return v;
+  }
+
+  void keep_defect(long i, const fs::path& dir, const fs::path& seed_path, const Verdict& v,
+                   const std::vector<std::string>& mutations) const {
+    const fs::path keep = out_ / "defects" / std::to_string(i);
+    fs::create_directories(keep);
+    for (const char* f : {"case.toml", "seed.toml", "stderr.txt"})
+      if (fs::exists(dir / f))
+        fs::copy_file(dir / f, keep / f, fs::copy_options::overwrite_existing);
+    std::string applied;
+    for (const auto& a : mutations) applied += a + "\n";
+    write_text(keep / "what.txt", fmt::format("seed {}\nstep {}\ndefect {}\nmutations:\n{}",
+                                              seed_path.string(), v.step, v.defect, applied));
+  }
+
+  void count_outcome(const Verdict& v) {
+    const std::string key = v.defect.empty()
+                                ? fmt::format("{} exit {}", v.step, v.outcome.exit_code)
+                                : fmt::format("{} DEFECT: {}", v.step, v.defect);
+    std::lock_guard lock(tally_.m);
+    ++tally_.by_outcome[key];
+    if (!v.defect.empty()) ++tally_.defects;
+    ++tally_.done;
+    if (tally_.done % 100 == 0 || tally_.done == total_) {
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      std::fprintf(
+          stderr, "soak: %ld / %ld runs, %ld defects, %.0f s (ETA %.0f s)\n", tally_.done, total_,
+          tally_.defects, t,
+          t / static_cast<double>(tally_.done) * static_cast<double>(total_ - tally_.done));
+    }
+  }
+
+  const SoakOptions& o_;
+  fs::path bin_, out_;
+  std::vector<std::pair<fs::path, std::string>> seeds_;
+  std::size_t memory_;
+  long total_;
+  std::vector<std::string> limit_;
+  Tally tally_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+/// OUT/soak.json: the run count, the defects and every outcome's count; the table on stdout.
+void write_summary(const fs::path& out, long total, const Tally& tally, double wall) {
   std::string json = "{\n  \"runs\": " + std::to_string(total) +
                      ",\n  \"defects\": " + std::to_string(tally.defects) +
                      fmt::format(",\n  \"wall_seconds\": {:.1f},\n  \"outcomes\": {{", wall);
@@ -553,5 +600,46 @@ int main(int argc, char** argv) {
   write_text(out / "soak.json", json);
   std::printf("soak: %ld runs in %.0f s, %ld defects (kept in %s)\n", total, wall, tally.defects,
               (out / "defects").c_str());
-  return tally.defects == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sphield-soak: mutated case files through sphield-layout and sphield-solve; counts "
+      "signals, time-outs and messages that break the one-line-error contract"};
+  SoakOptions options;
+  add_options(app, options);
+  CLI11_PARSE(app, argc, argv);
+
+  const fs::path bin = fs::absolute(options.bin_dir), out = fs::absolute(options.out_dir);
+  for (const char* b : {"sphield-layout", "sphield-solve"}) {
+    if (!fs::exists(bin / b)) {
+      std::fprintf(stderr, "error: --bin %s: no %s there\n", bin.c_str(), b);
+      return 2;
+    }
+  }
+  std::vector<std::pair<fs::path, std::string>> seeds;
+  for (const auto& f : options.seed_files) {
+    if (!fs::is_regular_file(f)) {
+      std::fprintf(stderr, "error: --seeds %s: not a file\n", f.c_str());
+      return 2;
+    }
+    seeds.emplace_back(fs::absolute(f), read_text(f));
+  }
+  fs::create_directories(out / "work");
+  fs::create_directories(out / "defects");
+  const auto start = std::chrono::steady_clock::now();
+  Soak soak(options, bin, out, std::move(seeds));
+  std::atomic<long> next{0};
+  std::vector<std::thread> workers;
+  for (int w = 0; w < options.jobs; ++w)
+    workers.emplace_back([&] {
+      for (long i = next++; i < soak.total(); i = next++) soak.run(i);
+    });
+  for (auto& w : workers) w.join();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_summary(out, soak.total(), soak.tally(), wall);
+  return soak.tally().defects == 0 ? 0 : 1;
 }
