@@ -1,4 +1,4 @@
-# sphield::reports — the design-review report of a study or a single run (issue 8): data
+# sphield::reports — the design-review report of a study or a single run: data
 # gathering from the toolchain's files (run_inputs, study_inputs, material_records, ble_curve),
 # plots with gnuplot (plots), particle renders with VTK off-screen (particle_scene for the data,
 # particle_render for the drawing), the document model with its HTML and Markdown writers, and
@@ -18,6 +18,14 @@ add_library(sphield_reports
   particle_scene.cpp
   particle_render.cpp
   display.cpp
+  report_context.cpp
+  report_run_tables.cpp
+  report_shield.cpp
+  report_run_figures.cpp
+  report_particle_figures.cpp
+  report_provenance.cpp
+  report_single_run.cpp
+  report_study.cpp
   report_builder.cpp
   validation_report.cpp
 )

@@ -14,6 +14,7 @@
 
 #include "core/case.hpp"
 #include "reports/run_inputs.hpp"
+#include "studies/ballistic_search.hpp"
 
 namespace sphield::reports {
 
@@ -35,9 +36,10 @@ struct StudyRun {
   double diameter_m = 0;
   double velocity_m_s = 0;
   double angle_deg = 0;
-  /// "perforated" | "not_perforated" | "failed" (study.json), "unfinished" (a case folder
-  /// without result.json)
-  std::string verdict;
+  /// The verdict of study.json (or of the case's result.json; missing: failed); none for a case
+  /// folder without result.json (unfinished) or a verdict text that is not one of the three (the
+  /// message says so).
+  std::optional<studies::Verdict> verdict;
   std::string failure_mode;
   std::string message;
   std::optional<double> wall_seconds;

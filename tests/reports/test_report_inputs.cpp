@@ -15,6 +15,7 @@
 #include "reports/particle_scene.hpp"
 #include "reports/run_inputs.hpp"
 #include "reports/study_inputs.hpp"
+#include "studies/ballistic_search.hpp"
 #include "studies/ble.hpp"
 #include "synthetic_inputs.hpp"
 
@@ -236,4 +237,36 @@ TEST_CASE("colour maps and scale bars", "[unit]") {
   CHECK(vp[0][1] == Approx(0.5));
   CHECK(vp[4][0] == Approx(1.0 / 3));
   CHECK(vp[4][3] == Approx(0.5));
+}
+
+TEST_CASE("study.json's verdicts are read as typed verdicts; unfinished cases have none",
+          "[unit]") {
+  using sphield::studies::Verdict;
+  const fs::path dir = temp_dir("verdicts");
+  write_text(dir / "study.json", R"({"name": "verdicts", "runs": [
+      {"id": "a", "diameter_m": 0.002, "velocity_m_s": 3000, "verdict": "perforated"},
+      {"id": "b", "diameter_m": 0.001, "velocity_m_s": 3000, "verdict": "not_perforated"},
+      {"id": "c", "diameter_m": 0.003, "velocity_m_s": 3000, "verdict": "failed",
+       "message": "sphield-solve: exit status 1"},
+      {"id": "d", "diameter_m": 0.004, "velocity_m_s": 3000},
+      {"id": "e", "diameter_m": 0.005, "velocity_m_s": 3000, "verdict": "maybe"}]})");
+  fs::create_directories(dir / "cases" / "f");
+  write_text(dir / "cases" / "g" / "result.json",
+             R"({"diameter_m": 0.006, "velocity_m_s": 3000, "verdict": "perforated"})");
+  const auto study = load_study(dir);
+  REQUIRE(study.runs.size() == 7);
+  CHECK(study.runs[0].verdict == Verdict::perforated);
+  CHECK(study.runs[1].verdict == Verdict::not_perforated);
+  CHECK(study.runs[2].verdict == Verdict::failed);
+  CHECK(study.runs[2].message == "sphield-solve: exit status 1");
+  CHECK(study.runs[3].verdict == Verdict::failed);  // no verdict recorded: the run failed
+  CHECK_FALSE(study.runs[4].verdict);               // not one of the three: none, and said
+  CHECK_THAT(study.runs[4].message,
+             Catch::Contains("verdict 'maybe' is not perforated, not_perforated or failed"));
+  CHECK(study.runs[5].id == "f");
+  CHECK_FALSE(study.runs[5].verdict);  // a case folder without result.json: unfinished
+  CHECK_THAT(study.runs[5].message, Catch::Contains("no result.json"));
+  CHECK(study.runs[6].id == "g");
+  CHECK(study.runs[6].verdict == Verdict::perforated);
+  fs::remove_all(dir);
 }
