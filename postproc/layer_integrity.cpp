@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "postproc/particle_state.hpp"
@@ -104,39 +105,26 @@ std::vector<char> flood(const Grid& g, const std::vector<char>& solid, bool from
   return reached;
 }
 
-}  // namespace
+/// The layer's particles and its intact part.
+struct LayerParts {
+  std::vector<std::size_t> members;         // the layer body's particles
+  std::vector<std::size_t> intact_members;  // those of the intact part
+  double intact_axial_min = std::numeric_limits<double>::infinity();
+  double intact_axial_max = -std::numeric_limits<double>::infinity();
+  double cover_max = 0;  // the largest cover radius F h / 2 of the intact part's particles
+};
 
-LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
-                             std::size_t layer_index, const std::vector<char>& broken,
-                             const Components& same_body, const Components& contact,
-                             const PostOptions& options) {
-  if (layer_index >= frame.layers.size()) throw std::out_of_range("analyse_layer: layer index");
-  const LayerFrame& layer = frame.layers[layer_index];
-  const std::size_t n = ps.size();
-  if (broken.size() != n || same_body.label.size() != n || contact.label.size() != n) {
-    throw std::invalid_argument("analyse_layer: mask sizes differ from the particle count");
-  }
-  const Dimension dim = ps.dimension;
-  const int dims = core::spatial_dimension(dim);
-  const auto ax = static_cast<std::size_t>(axial_axis(dim));
-  const double s = frame.spacing_m;
-  const double f = options.link_factor;
-  const double hw = layer.half_width_m;
-
-  LayerIntegrity out;
-  out.layer_index = layer_index;
-  out.intact.assign(n, 0);
-  out.spall.assign(n, 0);
-
-  // Intact part: same-body fragments holding a rim particle.
-  std::vector<char> rim_fragment(same_body.count, 0);
+/// The layer body's particles, its mass and its broken, failed and damaged-not-failed mass
+/// fractions (into `out`).
+std::vector<std::size_t> layer_members(const ParticleSet& ps, const LayerFrame& layer,
+                                       const std::vector<char>& broken, LayerIntegrity& out) {
   const auto failed_it = ps.scalars.find("failed");
   const std::vector<double> damage = particle_damage(ps);
   double broken_mass = 0;
   double failed_mass = 0;
   double damaged_mass = 0;
   std::vector<std::size_t> members;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.body[i] != layer.body) continue;
     members.push_back(i);
     out.mass_kg += ps.mass[i];
@@ -144,33 +132,54 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
     const bool failed = failed_it != ps.scalars.end() && failed_it->second[i] > 0.5;
     if (failed) failed_mass += ps.mass[i];
     if (!failed && damage[i] >= damaged_not_failed_threshold) damaged_mass += ps.mass[i];
-    if (!broken[i] && lateral_distance(dim, ps.position[i]) >= hw - rim_band_spacings * s) {
-      rim_fragment[static_cast<std::size_t>(same_body.label[i])] = 1;
-    }
   }
   if (out.mass_kg > 0) {
     out.failed_fraction = broken_mass / out.mass_kg;
     out.failed_flag_fraction = failed_mass / out.mass_kg;
     out.damaged_not_failed_fraction = damaged_mass / out.mass_kg;
   }
-  std::vector<std::size_t> intact_members;
-  double intact_axial_min = std::numeric_limits<double>::infinity();
-  double intact_axial_max = -std::numeric_limits<double>::infinity();
-  double cover_max = 0;
-  for (const auto i : members) {
+  return members;
+}
+
+/// The intact part: the same-body fragments holding an unbroken rim particle (lateral distance
+/// >= half width - 1.5 s). Marks out.intact, sums its mass and gives the rear-face deflection.
+LayerParts find_intact_part(const ParticleSet& ps, const LayerFrame& layer,
+                            const std::vector<char>& broken, const Components& same_body, double s,
+                            double f, LayerIntegrity& out) {
+  LayerParts parts;
+  parts.members = layer_members(ps, layer, broken, out);
+  const auto ax = static_cast<std::size_t>(axial_axis(ps.dimension));
+  std::vector<char> rim_fragment(same_body.count, 0);
+  for (const auto i : parts.members) {
+    if (!broken[i] && lateral_distance(ps.dimension, ps.position[i]) >=
+                          layer.half_width_m - rim_band_spacings * s) {
+      rim_fragment[static_cast<std::size_t>(same_body.label[i])] = 1;
+    }
+  }
+  for (const auto i : parts.members) {
     if (broken[i] || !rim_fragment[static_cast<std::size_t>(same_body.label[i])]) continue;
     out.intact[i] = 1;
-    intact_members.push_back(i);
+    parts.intact_members.push_back(i);
     out.intact_mass_kg += ps.mass[i];
-    intact_axial_min = std::min(intact_axial_min, ps.position[i][ax]);
-    intact_axial_max = std::max(intact_axial_max, ps.position[i][ax]);
-    cover_max = std::max(cover_max, 0.5 * f * ps.smoothing_length[i]);
+    parts.intact_axial_min = std::min(parts.intact_axial_min, ps.position[i][ax]);
+    parts.intact_axial_max = std::max(parts.intact_axial_max, ps.position[i][ax]);
+    parts.cover_max = std::max(parts.cover_max, 0.5 * f * ps.smoothing_length[i]);
   }
-  if (!intact_members.empty()) {
-    out.max_deflection_m = std::max(0.0, intact_axial_max - layer.reference_rear_axial_m);
+  if (!parts.intact_members.empty()) {
+    out.max_deflection_m = std::max(0.0, parts.intact_axial_max - layer.reference_rear_axial_m);
   }
+  return parts;
+}
 
-  // Occupancy grid.
+/// The occupancy grid: cells of s/2 (coarser beyond max_grid_cells) over the plate laterally
+/// (within its half width and its particles: a symmetry plane or the axis bounds it) and
+/// axially over the intact part and its cover radius (without one, the layer's original faces).
+Grid occupancy_grid(const ParticleSet& ps, const LayerFrame& layer, const LayerParts& parts,
+                    double s) {
+  const Dimension dim = ps.dimension;
+  const int dims = core::spatial_dimension(dim);
+  const auto ax = static_cast<std::size_t>(axial_axis(dim));
+  const double hw = layer.half_width_m;
   Grid g;
   g.dims = dims;
   g.c = 0.5 * s;
@@ -179,19 +188,19 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
     const auto ud = static_cast<std::size_t>(d);
     double pmin = std::numeric_limits<double>::infinity();
     double pmax = -std::numeric_limits<double>::infinity();
-    for (const auto i : members) {
+    for (const auto i : parts.members) {
       pmin = std::min(pmin, ps.position[i][ud]);
       pmax = std::max(pmax, ps.position[i][ud]);
     }
-    if (members.empty()) pmin = -hw, pmax = hw;
+    if (parts.members.empty()) pmin = -hw, pmax = hw;
     // The plate's lateral extent, bounded by a symmetry plane where the particles stop at one
     // (3-D) and by the axis (axisymmetric: r >= 0, whatever was removed around it).
     g.lo[ud] = dim == Dimension::axisymmetric ? 0.0 : std::max(-hw, pmin - 0.5 * s);
     hi[ud] = std::min(hw, pmax + 0.5 * s);
   }
-  if (!intact_members.empty()) {
-    g.lo[ax] = intact_axial_min - cover_max - g.c;
-    hi[ax] = intact_axial_max + cover_max + g.c;
+  if (!parts.intact_members.empty()) {
+    g.lo[ax] = parts.intact_axial_min - parts.cover_max - g.c;
+    hi[ax] = parts.intact_axial_max + parts.cover_max + g.c;
   } else {
     g.lo[ax] = layer.front_m - g.c;
     hi[ax] = layer.rear_m + g.c;
@@ -208,6 +217,12 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
     g.c *= std::pow(static_cast<double>(g.cells()) / max_grid_cells, 1.0 / dims);
     size_grid();
   }
+  return g;
+}
+
+/// Per cell, the nearest layer particle p within its cover radius F h_p / 2 (-1: none).
+std::vector<std::int32_t> cell_owners(const ParticleSet& ps, const Grid& g,
+                                      const std::vector<std::size_t>& members, double f) {
   const auto cells = static_cast<std::size_t>(g.cells());
   std::vector<float> best(cells, std::numeric_limits<float>::infinity());
   std::vector<std::int32_t> owner(cells, -1);
@@ -216,7 +231,7 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
     std::array<std::int64_t, 3> lo_i{0, 0, 0};
     std::array<std::int64_t, 3> hi_i{0, 0, 0};
     bool empty = false;
-    for (int d = 0; d < dims; ++d) {
+    for (int d = 0; d < g.dims; ++d) {
       const auto ud = static_cast<std::size_t>(d);
       lo_i[ud] = std::max<std::int64_t>(0, g.coordinate(d, ps.position[p][ud] - r));
       hi_i[ud] = std::min<std::int64_t>(g.n[ud] - 1, g.coordinate(d, ps.position[p][ud] + r));
@@ -228,7 +243,7 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
       for (i[1] = lo_i[1]; i[1] <= hi_i[1]; ++i[1]) {
         for (i[0] = lo_i[0]; i[0] <= hi_i[0]; ++i[0]) {
           double d2 = 0;
-          for (int d = 0; d < dims; ++d) {
+          for (int d = 0; d < g.dims; ++d) {
             const double dx = g.centre(d, i[static_cast<std::size_t>(d)]) -
                               ps.position[p][static_cast<std::size_t>(d)];
             d2 += dx * dx;
@@ -242,136 +257,159 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
       }
     }
   }
-  std::vector<char> solid(cells, 0);
-  for (std::size_t k = 0; k < cells; ++k) {
-    solid[k] = owner[k] >= 0 && out.intact[static_cast<std::size_t>(owner[k])] ? 1 : 0;
-  }
-  best.clear();
-  best.shrink_to_fit();
+  return owner;
+}
 
-  const auto front = flood(g, solid, true);
-  const auto rear = flood(g, solid, false);
-  {
-    std::array<std::int64_t, 3> i{0, 0, 0};
-    i[ax] = g.n[ax] - 1;
-    const std::size_t l1 = dims == 3 ? 1 : 2;
-    for (i[l1] = 0; i[l1] < g.n[l1] && !out.through_path; ++i[l1]) {
-      for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
-        if (front[static_cast<std::size_t>(g.index(i))]) {
-          out.through_path = true;
-          break;
-        }
-      }
+/// Whether the open cells reached from the front row (`front`) include a cell of the rear row.
+bool reaches_rear_row(const Grid& g, const std::vector<char>& front) {
+  const auto ax = static_cast<std::size_t>(g.axial());
+  std::array<std::int64_t, 3> i{0, 0, 0};
+  i[ax] = g.n[ax] - 1;
+  const std::size_t l1 = g.dims == 3 ? 1 : 2;
+  for (i[l1] = 0; i[l1] < g.n[l1]; ++i[l1]) {
+    for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
+      if (front[static_cast<std::size_t>(g.index(i))]) return true;
     }
   }
+  return false;
+}
 
-  // Hole diameter: the narrowest row of the through region.
-  if (out.through_path) {
-    double narrowest = std::numeric_limits<double>::infinity();
-    const auto lat_of = [&](std::int32_t p, std::size_t d) {
-      return ps.position[static_cast<std::size_t>(p)][d];
-    };
-    std::array<std::int64_t, 3> i{0, 0, 0};
-    for (i[ax] = 0; i[ax] < g.n[ax]; ++i[ax]) {
-      if (dims == 2) {
-        std::int64_t imin = -1;
-        std::int64_t imax = -1;
-        for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
-          const auto k = static_cast<std::size_t>(g.index(i));
-          if (front[k] && rear[k]) {
-            if (imin < 0) imin = i[0];
-            imax = i[0];
-          }
-        }
-        if (imin < 0) continue;
-        auto edge = [&](std::int64_t col, double fallback, double sign) {
-          if (col < 0 || col >= g.n[0]) return fallback;
-          std::array<std::int64_t, 3> j = i;
-          j[0] = col;
-          const auto k = static_cast<std::size_t>(g.index(j));
-          return owner[k] >= 0 ? lat_of(owner[k], 0) + sign * 0.5 * s : fallback;
-        };
-        const double upper = edge(imax + 1, g.lo[0] + static_cast<double>(g.n[0]) * g.c, -1.0);
-        double width = 0;
-        if (dim == Dimension::axisymmetric) {
-          width = 2.0 * upper;
-        } else {
-          width = upper - edge(imin - 1, g.lo[0], +1.0);
-        }
-        narrowest = std::min(narrowest, std::max(0.0, width));
-      } else {
-        std::size_t open_cells = 0;
-        double gap_sum = 0;
-        std::size_t faces = 0;
-        for (i[1] = 0; i[1] < g.n[1]; ++i[1]) {
-          for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
-            const auto k = static_cast<std::size_t>(g.index(i));
-            if (!(front[k] && rear[k])) continue;
-            ++open_cells;
-            for (std::size_t d = 0; d < 2; ++d) {
-              for (const int step : {-1, 1}) {
-                std::array<std::int64_t, 3> j = i;
-                j[d] += step;
-                if (j[d] < 0 || j[d] >= g.n[d]) continue;
-                const auto nk = static_cast<std::size_t>(g.index(j));
-                if (!solid[nk]) continue;
-                std::array<double, 2> face{g.centre(0, i[0]), g.centre(1, i[1])};
-                face[d] += 0.5 * step * g.c;
-                const double gx = face[0] - lat_of(owner[nk], 0);
-                const double gy = face[1] - lat_of(owner[nk], 1);
-                gap_sum += std::hypot(gx, gy) - 0.5 * s;
-                ++faces;
-              }
-            }
-          }
-        }
-        if (open_cells == 0) continue;
-        double mirror = 1.0;
-        for (std::size_t d = 0; d < 2; ++d) {
-          if (g.lo[d] > -hw + s && std::abs(g.lo[d]) <= s) mirror *= 2.0;
-        }
-        const double area = static_cast<double>(open_cells) * g.c * g.c * mirror;
-        const double gap = faces > 0 ? gap_sum / static_cast<double>(faces) : 0.0;
-        narrowest = std::min(narrowest,
-                             std::max(0.0, 2.0 * std::sqrt(area / std::numbers::pi) + 2.0 * gap));
-      }
+/// The open cells and the particles that own the cells around them.
+struct OpenRegion {
+  const Grid& g;
+  const std::vector<char>& solid;
+  const std::vector<char>& front;  // open cells connected to the front row
+  const std::vector<char>& rear;   // open cells connected to the rear row
+  const std::vector<std::int32_t>& owner;
+  [[nodiscard]] bool through(std::size_t k) const { return front[k] && rear[k]; }
+};
+
+/// 2-D: the width of the through region in the axial row i[ax], from the edge of its bounding
+/// particle on one side to the other's (axisymmetric: twice the radius of the opening's edge);
+/// empty when the row has no through cell.
+std::optional<double> row_width_2d(const ParticleSet& ps, const OpenRegion& o,
+                                   std::array<std::int64_t, 3> i, double s) {
+  const Grid& g = o.g;
+  std::int64_t imin = -1;
+  std::int64_t imax = -1;
+  for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
+    if (o.through(static_cast<std::size_t>(g.index(i)))) {
+      if (imin < 0) imin = i[0];
+      imax = i[0];
     }
-    out.hole_diameter_m = std::isfinite(narrowest) ? narrowest : 0.0;
   }
-
-  auto in_rear_region = [&](const Vec3d& x) {
-    std::array<std::int64_t, 3> idx{0, 0, 0};
-    switch (locate(g, x, idx)) {
-      case Where::after:
-        return true;
-      case Where::inside:
-        return rear[static_cast<std::size_t>(g.index(idx))] != 0;
-      default:
-        return false;
-    }
+  if (imin < 0) return std::nullopt;
+  auto edge = [&](std::int64_t col, double fallback, double sign) {
+    if (col < 0 || col >= g.n[0]) return fallback;
+    std::array<std::int64_t, 3> j = i;
+    j[0] = col;
+    const auto k = static_cast<std::size_t>(g.index(j));
+    return o.owner[k] >= 0 ? ps.position[static_cast<std::size_t>(o.owner[k])][0] + sign * 0.5 * s
+                           : fallback;
   };
+  const double upper = edge(imax + 1, g.lo[0] + static_cast<double>(g.n[0]) * g.c, -1.0);
+  if (ps.dimension == Dimension::axisymmetric) return 2.0 * upper;
+  return upper - edge(imin - 1, g.lo[0], +1.0);
+}
 
-  // Material of other bodies behind the layer.
-  for (std::size_t i = 0; i < n; ++i) {
+/// 3-D: the diameter of the circle of the through region's area in the axial row i[2]
+/// (mirrored across symmetry planes) plus twice the mean gap between the region's boundary
+/// faces and the bounding particles' edges; empty when the row has no through cell.
+std::optional<double> row_diameter_3d(const ParticleSet& ps, const OpenRegion& o,
+                                      std::array<std::int64_t, 3> i, double s, double hw) {
+  const Grid& g = o.g;
+  std::size_t open_cells = 0;
+  double gap_sum = 0;
+  std::size_t faces = 0;
+  for (i[1] = 0; i[1] < g.n[1]; ++i[1]) {
+    for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
+      if (!o.through(static_cast<std::size_t>(g.index(i)))) continue;
+      ++open_cells;
+      for (std::size_t d = 0; d < 2; ++d) {
+        for (const int step : {-1, 1}) {
+          std::array<std::int64_t, 3> j = i;
+          j[d] += step;
+          if (j[d] < 0 || j[d] >= g.n[d]) continue;
+          const auto nk = static_cast<std::size_t>(g.index(j));
+          if (!o.solid[nk]) continue;
+          std::array<double, 2> face{g.centre(0, i[0]), g.centre(1, i[1])};
+          face[d] += 0.5 * step * g.c;
+          const auto& bound = ps.position[static_cast<std::size_t>(o.owner[nk])];
+          gap_sum += std::hypot(face[0] - bound[0], face[1] - bound[1]) - 0.5 * s;
+          ++faces;
+        }
+      }
+    }
+  }
+  if (open_cells == 0) return std::nullopt;
+  double mirror = 1.0;
+  for (std::size_t d = 0; d < 2; ++d) {
+    if (g.lo[d] > -hw + s && std::abs(g.lo[d]) <= s) mirror *= 2.0;
+  }
+  const double area = static_cast<double>(open_cells) * g.c * g.c * mirror;
+  const double gap = faces > 0 ? gap_sum / static_cast<double>(faces) : 0.0;
+  return 2.0 * std::sqrt(area / std::numbers::pi) + 2.0 * gap;
+}
+
+/// The hole diameter: the narrowest axial row of the through region.
+double hole_diameter(const ParticleSet& ps, const OpenRegion& o, double s, double hw) {
+  const Grid& g = o.g;
+  const auto ax = static_cast<std::size_t>(g.axial());
+  double narrowest = std::numeric_limits<double>::infinity();
+  std::array<std::int64_t, 3> i{0, 0, 0};
+  for (i[ax] = 0; i[ax] < g.n[ax]; ++i[ax]) {
+    const auto width = g.dims == 2 ? row_width_2d(ps, o, i, s) : row_diameter_3d(ps, o, i, s, hw);
+    if (width) narrowest = std::min(narrowest, std::max(0.0, *width));
+  }
+  return std::isfinite(narrowest) ? narrowest : 0.0;
+}
+
+/// Whether x is in the rear region: open cells connected to the grid's rear row, or past it.
+bool in_rear_region(const Grid& g, const std::vector<char>& rear, const Vec3d& x) {
+  std::array<std::int64_t, 3> idx{0, 0, 0};
+  switch (locate(g, x, idx)) {
+    case Where::after:
+      return true;
+    case Where::inside:
+      return rear[static_cast<std::size_t>(g.index(idx))] != 0;
+    default:
+      return false;
+  }
+}
+
+/// Material of other bodies behind the layer: more than its own h past the original rear
+/// face, moving in +axial, in the rear region.
+void measure_material_behind(const ParticleSet& ps, const LayerFrame& layer, const Grid& g,
+                             const std::vector<char>& rear, LayerIntegrity& out) {
+  const auto ax = static_cast<std::size_t>(g.axial());
+  for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.body[i] == layer.body) continue;
     if (ps.position[i][ax] <= layer.rear_m + ps.smoothing_length[i]) continue;
     if (!(ps.velocity[i][ax] > 0.0)) continue;
-    if (!in_rear_region(ps.position[i])) continue;
+    if (!in_rear_region(g, rear, ps.position[i])) continue;
     out.material_behind_mass_kg += ps.mass[i];
     ++out.material_behind_particles;
   }
+}
 
-  // Detached fragments of the layer leaving its rear face.
+/// Detached fragments of the layer leaving its rear face: same-body fragments outside the
+/// intact part, centre past the original rear face, faster than the velocity threshold, out of
+/// contact with the intact part and more than half in the rear region. Marks out.spall.
+void find_detached_spall(const ParticleSet& ps, const LayerFrame& layer, const LayerParts& parts,
+                         const Grid& g, const std::vector<char>& rear, const Components& same_body,
+                         const Components& contact, const PostOptions& options,
+                         LayerIntegrity& out) {
+  const auto ax = static_cast<std::size_t>(g.axial());
   struct Candidate {
     double mass = 0, axial_moment = 0, axial_momentum = 0, behind_mass = 0;
     bool attached = false, seen = false;
   };
   std::vector<char> contact_with_intact(contact.count, 0);
-  for (const auto p : intact_members) {
+  for (const auto p : parts.intact_members) {
     contact_with_intact[static_cast<std::size_t>(contact.label[p])] = 1;
   }
   std::vector<Candidate> candidates(same_body.count);
-  for (const auto i : members) {
+  for (const auto i : parts.members) {
     if (out.intact[i]) continue;
     auto& cand = candidates[static_cast<std::size_t>(same_body.label[i])];
     cand.seen = true;
@@ -379,7 +417,7 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
     cand.mass += m;
     cand.axial_moment += m * ps.position[i][ax];
     cand.axial_momentum += m * ps.velocity[i][ax];
-    if (in_rear_region(ps.position[i])) cand.behind_mass += m;
+    if (in_rear_region(g, rear, ps.position[i])) cand.behind_mass += m;
     if (contact_with_intact[static_cast<std::size_t>(contact.label[i])]) cand.attached = true;
   }
   std::vector<char> is_spall(candidates.size(), 0);
@@ -395,9 +433,46 @@ LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
       ++out.spall_fragments;
     }
   }
-  for (const auto i : members) {
+  for (const auto i : parts.members) {
     if (!out.intact[i] && is_spall[static_cast<std::size_t>(same_body.label[i])]) out.spall[i] = 1;
   }
+}
+
+}  // namespace
+
+LayerIntegrity analyse_layer(const ParticleSet& ps, const ShieldFrame& frame,
+                             std::size_t layer_index, const std::vector<char>& broken,
+                             const Components& same_body, const Components& contact,
+                             const PostOptions& options) {
+  if (layer_index >= frame.layers.size()) throw std::out_of_range("analyse_layer: layer index");
+  const LayerFrame& layer = frame.layers[layer_index];
+  const std::size_t n = ps.size();
+  if (broken.size() != n || same_body.label.size() != n || contact.label.size() != n) {
+    throw std::invalid_argument("analyse_layer: mask sizes differ from the particle count");
+  }
+  const double s = frame.spacing_m;
+  LayerIntegrity out;
+  out.layer_index = layer_index;
+  out.intact.assign(n, 0);
+  out.spall.assign(n, 0);
+
+  const LayerParts parts =
+      find_intact_part(ps, layer, broken, same_body, s, options.link_factor, out);
+  const Grid g = occupancy_grid(ps, layer, parts, s);
+  const auto owner = cell_owners(ps, g, parts.members, options.link_factor);
+  std::vector<char> solid(owner.size(), 0);
+  for (std::size_t k = 0; k < owner.size(); ++k) {
+    solid[k] = owner[k] >= 0 && out.intact[static_cast<std::size_t>(owner[k])] ? 1 : 0;
+  }
+  const auto front = flood(g, solid, true);
+  const auto rear = flood(g, solid, false);
+  out.through_path = reaches_rear_row(g, front);
+  if (out.through_path) {
+    out.hole_diameter_m =
+        hole_diameter(ps, OpenRegion{g, solid, front, rear, owner}, s, layer.half_width_m);
+  }
+  measure_material_behind(ps, layer, g, rear, out);
+  find_detached_spall(ps, layer, parts, g, rear, same_body, contact, options, out);
 
   if (out.through_path || out.material_behind_particles > 0) {
     out.mode = FailureMode::perforation;
