@@ -47,6 +47,78 @@ core::Case bench_case(core::Dimension dim, double spacing, const std::string& ma
   return c;
 }
 
+struct Measurement {
+  std::uint64_t steps = 0, rebuilds = 0;
+  double rate = 0, rate_cpu = 0, neighbours = 0;
+  std::size_t particles = 0;
+};
+
+/// FNV-1a over the bits of every coordinate and velocity, in particle-id order.
+std::uint64_t state_checksum(const solver::Simulation& sim) {
+  const auto snap = sim.snapshot();
+  std::uint64_t hash = 1469598103934665603ULL;
+  auto mix = [&](double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    hash = (hash ^ bits) * 1099511628211ULL;
+  };
+  for (std::size_t i = 0; i < snap.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      mix(snap.position[i][static_cast<std::size_t>(d)]);
+      mix(snap.velocity[i][static_cast<std::size_t>(d)]);
+    }
+  return hash;
+}
+
+/// One measurement: a fresh run of the case on `threads` threads, `steps` steps (or to the end
+/// time with full) after a warm-up step; the checksum line when asked.
+Measurement measure(const core::Case& c, const core::ParticleSet& layout, const char* name,
+                    int threads, int steps, bool full, bool checksum) {
+  omp_set_num_threads(threads);
+  solver::Simulation sim(c, layout);
+  sim.step();  // warm-up (first neighbour build, page faults)
+  const auto rebuilds0 = sim.neighbour_rebuilds();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  std::uint64_t n = 0;
+  while (full ? sim.time() < c.end_time_s : n < static_cast<std::uint64_t>(steps)) {
+    sim.step();
+    ++n;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  Measurement m;
+  m.steps = n;
+  m.rebuilds = sim.neighbour_rebuilds() - rebuilds0;
+  m.rate = static_cast<double>(n) * static_cast<double>(sim.size()) / wall;
+  m.rate_cpu = static_cast<double>(n) * static_cast<double>(sim.size()) / cpu;
+  m.neighbours = sim.mean_neighbours();
+  m.particles = sim.size();
+  if (checksum) {
+    std::printf("%-24s checksum %016llx (%d threads, t = %.6e s)\n", name,
+                static_cast<unsigned long long>(state_checksum(sim)), threads, sim.time());
+  }
+  return m;
+}
+
+/// The best of the repeats per thread count (by wall-clock rate); the speed-up is best over
+/// best.
+void print_rows(const char* name, const std::vector<int>& thread_counts,
+                const std::vector<Measurement>& best) {
+  double rate1 = 0;
+  for (std::size_t t = 0; t < thread_counts.size(); ++t) {
+    const auto& m = best[t];
+    if (thread_counts[t] == 1) rate1 = m.rate;
+    char speedup[32] = "";
+    if (thread_counts[t] > 1 && rate1 > 0)
+      std::snprintf(speedup, sizeof speedup, " (x%.2f)", m.rate / rate1);
+    std::printf("%-24s %9zu %8.1f %7llu %8llu %7d %14.3e %14.3e%s\n", name, m.particles,
+                m.neighbours, static_cast<unsigned long long>(m.steps),
+                static_cast<unsigned long long>(m.rebuilds), thread_counts[t], m.rate, m.rate_cpu,
+                speedup);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,18 +132,16 @@ int main(int argc, char** argv) {
   int repeat = 1;
   app.add_option("--steps", steps, "steps per measurement (default 100)");
   app.add_option("--repeat", repeat,
-                 "measure each thread count this many times, alternating, and print the best (a "
-                 "shared machine's "
-                 "figures vary from run to run; default 1)")
+                 "measure each thread count this many times, alternating, and print the best "
+                 "(a shared machine's figures vary from run to run; default 1)")
       ->check(CLI::Range(1, 100));
   app.add_flag("--full", full, "run each case to 5 us instead");
   app.add_option("--materials", materials, "materials folder");
   app.add_option("--case", only, "a, b or c (default: all)")->check(CLI::IsMember({"a", "b", "c"}));
   app.add_option("--threads", thread_counts, "thread counts to measure (default: 1 2)");
   app.add_flag("--checksum", checksum,
-               "also print a hash of the final positions and velocities (a speed change that must "
-               "not alter the "
-               "arithmetic leaves it unchanged)");
+               "also print a hash of the final positions and velocities (a speed change that "
+               "must not alter the arithmetic leaves it unchanged)");
   CLI11_PARSE(app, argc, argv);
   struct Spec {
     const char* name;
@@ -93,70 +163,15 @@ int main(int argc, char** argv) {
     if (!only.empty() && only[0] != s.name[0]) continue;
     const auto c = bench_case(s.dim, s.spacing, materials);
     const auto layout = geometry::generate_layout(c);
-    struct Measurement {
-      std::uint64_t steps = 0, rebuilds = 0;
-      double rate = 0, rate_cpu = 0, neighbours = 0;
-      std::size_t particles = 0;
-    };
     std::vector<Measurement> best(thread_counts.size());
     for (int r = 0; r < repeat; ++r) {
       for (std::size_t t = 0; t < thread_counts.size(); ++t) {
-        const int threads = thread_counts[t];
-        omp_set_num_threads(threads);
-        solver::Simulation sim(c, layout);
-        sim.step();  // warm-up (first neighbour build, page faults)
-        const auto rebuilds0 = sim.neighbour_rebuilds();
-        const auto t0 = std::chrono::steady_clock::now();
-        const std::clock_t c0 = std::clock();
-        std::uint64_t n = 0;
-        while (full ? sim.time() < c.end_time_s : n < static_cast<std::uint64_t>(steps)) {
-          sim.step();
-          ++n;
-        }
-        const double wall =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-        Measurement m;
-        m.steps = n;
-        m.rebuilds = sim.neighbour_rebuilds() - rebuilds0;
-        m.rate = static_cast<double>(n) * static_cast<double>(sim.size()) / wall;
-        m.rate_cpu = static_cast<double>(n) * static_cast<double>(sim.size()) / cpu;
-        m.neighbours = sim.mean_neighbours();
-        m.particles = sim.size();
+        const Measurement m =
+            measure(c, layout, s.name, thread_counts[t], steps, full, checksum && r == 0);
         if (m.rate > best[t].rate) best[t] = m;
-        if (checksum && r == 0) {
-          // FNV-1a over the bits of every coordinate and velocity, in particle-id order.
-          const auto snap = sim.snapshot();
-          std::uint64_t hash = 1469598103934665603ULL;
-          auto mix = [&](double v) {
-            std::uint64_t bits = 0;
-            std::memcpy(&bits, &v, sizeof bits);
-            hash = (hash ^ bits) * 1099511628211ULL;
-          };
-          for (std::size_t i = 0; i < snap.size(); ++i)
-            for (int d = 0; d < 3; ++d) {
-              mix(snap.position[i][static_cast<std::size_t>(d)]);
-              mix(snap.velocity[i][static_cast<std::size_t>(d)]);
-            }
-          std::printf("%-24s checksum %016llx (%d threads, t = %.6e s)\n", s.name,
-                      static_cast<unsigned long long>(hash), threads, sim.time());
-        }
       }
     }
-    // The best of the repeats per thread count (by wall-clock rate); the speed-up is best over
-    // best.
-    double rate1 = 0;
-    for (std::size_t t = 0; t < thread_counts.size(); ++t) {
-      const auto& m = best[t];
-      if (thread_counts[t] == 1) rate1 = m.rate;
-      char speedup[32] = "";
-      if (thread_counts[t] > 1 && rate1 > 0)
-        std::snprintf(speedup, sizeof speedup, " (x%.2f)", m.rate / rate1);
-      std::printf("%-24s %9zu %8.1f %7llu %8llu %7d %14.3e %14.3e%s\n", s.name, m.particles,
-                  m.neighbours, static_cast<unsigned long long>(m.steps),
-                  static_cast<unsigned long long>(m.rebuilds), thread_counts[t], m.rate, m.rate_cpu,
-                  speedup);
-    }
+    print_rows(s.name, thread_counts, best);
   }
   return 0;
 }
