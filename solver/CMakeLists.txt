@@ -12,6 +12,8 @@ add_library(sphield_solver
   materials/material_reference.cpp
   materials/material_library.cpp
   neighbours.cpp
+  pair/passes_baseline.cpp
+  pair/passes_avx2_fma.cpp
   detail/checkpoint_io.cpp
   simulation.cpp
   run_output.cpp
@@ -26,13 +28,14 @@ target_compile_options(sphield_solver PRIVATE $<$<CONFIG:Release>:-O3>)
 # Neither option changes a computed value.
 target_compile_options(sphield_solver PRIVATE -fno-math-errno -fno-trapping-math)
 # The pair passes add each pair's halves from two code paths (inside a block, across a block
-# boundary: see solver/detail/pair_passes.inc); they must round alike for the thread-count
+# boundary: see solver/pair/pair_loop.hpp); they must round alike for the thread-count
 # independence. With fused multiply-adds (the AVX2 + FMA build), the basic-block (SLP)
 # vectoriser packed the same source differently in the two paths and the fusions differed
 # (1 and 2 threads then disagreed in the last bits); without it they agree (bench cases a, b, c
 # and the [threads] tests, GCC 12). Loop vectorisation (the kernel batches) stays on.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(simulation.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+  set_source_files_properties(pair/passes_baseline.cpp pair/passes_avx2_fma.cpp simulation.cpp
+    PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 endif()
 
 add_executable(sphield-solve sphield_solve_main.cpp)

@@ -3,6 +3,7 @@ sphield_add_tests(sphield-tests-solver
   TIERS unit verification
   SOURCES
     test_kernels.cpp
+    test_pair_kernels.cpp
     test_neighbours.cpp
     test_eos.cpp
     test_elastic_plastic.cpp
