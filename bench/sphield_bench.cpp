@@ -1,4 +1,4 @@
-// sphield-bench: particle-steps per second of the SPH core on fixed impact cases (issue 3):
+// sphield-bench: particle-steps per second of the SPH core on fixed impact cases:
 //   (a) 2-D planar Al disk, 10 mm, 3 km/s onto a 2 mm Al plate 60 mm wide, 0.1 mm spacing
 //   (b) the same in 3-D (quarter model, sphere), 0.4 mm spacing
 //   (c) the same axisymmetric, 0.1 mm spacing
