@@ -10,7 +10,6 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "core/case.hpp"
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "core/layout_fingerprint.hpp"
 #include "core/particle_file.hpp"
@@ -97,21 +97,8 @@ int run(int argc, char** argv) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   app.add_flag("-q,--quiet", quiet, "Print only warnings and errors");
-  app.set_version_flag("--version", std::string("sphield-layout ") + SPHIELD_VERSION + " (" +
-                                        SPHIELD_GIT_REVISION + ")");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-layout --help)\n",
-               sphield::core::one_line(e.what()));
-    return 2;
-  }
+  sphield::core::add_version_flag(app);
+  if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
 
   const auto start = std::chrono::steady_clock::now();
   const core::Case c = core::read_case(case_file, overrides);
@@ -170,14 +157,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::signal(SIGXFSZ, SIG_IGN);  // ulimit -f: EFBIG, one line and exit 1, not a signal
-  try {
-    return run(argc, argv);
-  } catch (const sphield::core::InputError& e) {
-    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
-    return 1;
-  }
+  return sphield::core::run_guarded([&] { return run(argc, argv); },
+                                    {.ignore_file_size_signal = true});
 }

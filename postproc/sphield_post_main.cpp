@@ -13,13 +13,13 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "postproc/post_options.hpp"
 #include "postproc/run_directory.hpp"
@@ -51,20 +51,8 @@ int run(int argc, char** argv) {
                  "Axial speed (m/s) above which a detached rear-wall fragment counts as spall")
       ->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "No summary table, only warnings and errors");
-  app.set_version_flag("--version", std::string("sphield-post ") + SPHIELD_VERSION + " (" +
-                                        SPHIELD_GIT_REVISION + ")");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-post --help)\n", sphield::core::one_line(e.what()));
-    return 2;
-  }
+  sphield::core::add_version_flag(app);
+  if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
 
   auto log = spdlog::stderr_color_mt("sphield-post");
   log->set_pattern("[%H:%M:%S] %v");
@@ -117,14 +105,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::signal(SIGXFSZ, SIG_IGN);  // ulimit -f: EFBIG, one line and exit 1, not a signal
-  try {
-    return run(argc, argv);
-  } catch (const sphield::core::InputError& e) {
-    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
-    return 1;
-  }
+  return sphield::core::run_guarded([&] { return run(argc, argv); },
+                                    {.ignore_file_size_signal = true});
 }

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "reports/display.hpp"
 #include "reports/report_builder.hpp"
@@ -72,21 +73,8 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1e-6, 1.0));
   app.add_flag("--no-render", no_render, "Leave out the VTK particle figures (no X server needed)");
   app.add_flag("-q,--quiet", quiet, "Print only warnings and errors");
-  app.set_version_flag("--version", std::string("sphield-report ") + SPHIELD_VERSION + " (" +
-                                        SPHIELD_GIT_REVISION + ")");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-report --help)\n",
-               sphield::core::one_line(e.what()));
-    return 2;
-  }
+  sphield::core::add_version_flag(app);
+  if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
 
   // Bad input is reported before any X server is started.
   std::error_code ec;
@@ -158,13 +146,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const sphield::core::InputError& e) {
-    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", sphield::core::one_line(e.what()));
-    return 1;
-  }
+  return sphield::core::run_guarded([&] { return run(argc, argv); });
 }

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "core/case.hpp"
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "core/particle_file.hpp"
 #include "solver/run_output.hpp"
@@ -49,20 +49,9 @@ int run(int argc, char** argv) {
   app.add_option("--max-steps", max_steps, "stop after this many steps, >= 1 (keeps a checkpoint)");
   app.add_flag("--quiet", quiet, "no progress lines");
   app.add_flag("--no-vtk", no_vtk, "skip the VTK series");
-  app.set_version_flag("--version",
-                       fmt::format("sphield-solve {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (see sphield-solve --help)\n", sphield::core::one_line(e.what()));
-    return 2;
-  }
+  sphield::core::add_version_flag(app);
+  if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
+
   if (threads && (*threads < 1 || *threads > sphield::solver::max_threads)) {
     throw core::InputError(
         core::input_error_text("", 0, "--threads", std::to_string(*threads),
@@ -103,16 +92,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // A file-size limit (ulimit -f) makes writes fail with EFBIG, reported as one line, instead
-  // of killing the process with SIGXFSZ.
-  std::signal(SIGXFSZ, SIG_IGN);
-  try {
-    return run(argc, argv);
-  } catch (const sphield::core::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", sphield::core::one_line(e.what()).c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", sphield::core::one_line(e.what()).c_str());
-    return 1;
-  }
+  return sphield::core::run_guarded([&] { return run(argc, argv); },
+                                    {.ignore_file_size_signal = true});
 }

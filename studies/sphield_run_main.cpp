@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/case.hpp"
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "studies/ballistic_search.hpp"
 #include "studies/case_runner.hpp"
@@ -37,8 +38,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int exit_io = 1;
-constexpr int exit_input = 2;
+constexpr int exit_io = sphield::core::exit_failure;
+constexpr int exit_input = sphield::core::exit_bad_input;
 constexpr int exit_run_failed = 3;
 
 // The last non-empty line of a log file ("" if none), for the progress relay.
@@ -127,7 +128,8 @@ int run(int argc, char** argv) {
   CLI::App app{
       "sphield-run: one impact end to end: sphield-layout -> sphield-solve -> "
       "sphield-post -> sphield-report, in RUN/ laid out like a study's case "
-      "(RUN/result.json holds the verdict, RUN/report.html the report)"};
+      "(RUN/result.json holds the verdict, RUN/report.html the report)",
+      "sphield-run"};
   std::string case_file;
   std::string output_dir;
   std::vector<std::string> overrides;
@@ -154,18 +156,8 @@ int run(int argc, char** argv) {
                  "seconds between relayed progress lines of a running stage (default 15)")
       ->check(CLI::PositiveNumber);
   app.add_flag("-q,--quiet", quiet, "print only the verdict and errors");
-  app.set_version_flag("--version",
-                       fmt::format("sphield-run {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << " (see sphield-run --help)\n";
-    return exit_input;
-  }
+  sphield::core::add_version_flag(app);
+  if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
 
   // Bad input stops here, before anything is written.
   const fs::path case_path = fs::absolute(case_file).lexically_normal();
@@ -282,13 +274,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const sphield::core::InputError& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return exit_input;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return exit_io;
-  }
+  return sphield::core::run_guarded([&] { return run(argc, argv); });
 }

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "studies/case_runner.hpp"
 #include "studies/executor.hpp"
@@ -58,16 +59,7 @@ void print_plan(const st::StudyDefinition& study, const st::RunnerConfig& config
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  st::MpiSession mpi(argc, argv);
-  const bool coordinator = mpi.rank() == 0;
-
-  CLI::App app{
-      "sphield-study: ballistic limit curves by sweep and bisection over sphield-layout -> "
-      "sphield-solve -> sphield-post runs, on local worker processes or MPI ranks (mpirun). "
-      "A killed study resumes with the same command."};
+struct StudyCommand {
   std::string study_file;
   std::string output_dir;
   std::optional<int> workers;
@@ -76,92 +68,18 @@ int main(int argc, char** argv) {
   bool dry_run = false;
   bool retry_failed = false;
   double progress_interval = 15;
-  app.add_option("STUDY", study_file, "study file (TOML)")->required();
-  app.add_option("-o,--output", output_dir,
-                 "study directory (created; resumed if it holds this study)")
-      ->required();
-  app.add_option("--workers", workers,
-                 "local worker processes, and diameters per bisection round unless the "
-                 "study sets diameters_per_round (default: study.workers, else 1; under "
-                 "mpirun the number of ranks)")
-      ->check(CLI::Range(1, 4096));
-  app.add_option("--threads-per-case", threads_per_case,
-                 "solver threads per case (default max(1, cores / workers))")
-      ->check(CLI::Range(1, 4096));
-  app.add_option("--set", overrides,
-                 "KEY=VALUE override of the study file (TOML path, e.g. "
-                 "study.bisection.relative_tolerance=0.02); repeatable");
-  app.add_flag("--dry-run", dry_run, "print the plan and the first round's commands, run nothing");
-  app.add_flag("--retry-failed", retry_failed, "rerun cases whose stored verdict is 'failed'");
-  app.add_option("--progress-interval", progress_interval,
-                 "seconds between progress lines (default 15)")
-      ->check(CLI::PositiveNumber);
-  app.set_version_flag("--version",
-                       fmt::format("sphield-study {} ({})", SPHIELD_VERSION, SPHIELD_GIT_REVISION));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return coordinator ? app.exit(e) : 0;
-  } catch (const CLI::CallForVersion& e) {
-    return coordinator ? app.exit(e) : 0;
-  } catch (const CLI::ParseError& e) {
-    if (coordinator)
-      std::cerr << "error: " << sphield::core::one_line(e.what()) << " (see --help)\n";
-    return 2;
-  }
+};
 
-  st::StudyDefinition study;
-  try {
-    study = st::read_study(study_file, overrides);
-  } catch (const sphield::core::InputError& e) {
-    // Every rank reads the same file and fails the same way: all return normally.
-    if (coordinator) std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return 2;
-  }
-  const int n_workers = workers         ? *workers
-                        : study.workers ? *study.workers
-                                        : (mpi.distributed() ? mpi.size() : 1);
-  if (!study.diameters_per_round_given) study.search.diameters_per_round = n_workers;
-
-  st::RunnerConfig config;
-  config.study_directory = fs::absolute(output_dir).lexically_normal();
-  config.case_file = study.case_file;
-  if (study.base_case.layers.size() >= 2)
-    config.rear_wall_front_m = study.base_case.layers.back().front_m;
-  config.after_arrival_s = study.timing == st::TimingRule::transit
-                               ? study.after_arrival_s
-                               : 0.2 * study.base_case.end_time_s;
-  config.threads = st::case_threads(threads_per_case, mpi, n_workers);
-  std::string toolchain_error;
-  bool toolchain_found = true;
-  try {
-    config.toolchain = st::Toolchain::locate();
-  } catch (const std::exception& e) {
-    toolchain_found = false;
-    toolchain_error = e.what();
-    config.toolchain = {"sphield-layout", "sphield-solve", "sphield-post"};  // names for --dry-run
-  }
-  if (dry_run) {
-    if (coordinator)
-      print_plan(study, config, mpi.distributed() ? mpi.size() : n_workers, toolchain_found,
-                 toolchain_error);
-    return 0;
-  }
-  if (!toolchain_found) {
-    if (coordinator) std::cerr << "error: " << toolchain_error << "\n";
-    return 2;
-  }
-
-  if (mpi.distributed() && !coordinator) {
-    st::run_mpi_worker(mpi, config);
-    return 0;
-  }
+// Runs the study on local workers or MPI ranks. A failure here has cases running: they die with
+// their worker threads (PR_SET_PDEATHSIG) when the process ends at once.
+int execute(st::MpiSession& mpi, const StudyCommand& o, const st::StudyDefinition& study,
+            const st::RunnerConfig& config, int n_workers) {
   try {
     st::DriverOptions options;
     options.output_directory = config.study_directory;
-    options.retry_failed = retry_failed;
+    options.retry_failed = o.retry_failed;
     options.log = &std::cerr;
-    options.progress_interval_s = progress_interval;
+    options.progress_interval_s = o.progress_interval;
     std::optional<st::LocalExecutor> local;
     std::optional<st::MpiExecutor> distributed;
     st::Executor* executor = nullptr;
@@ -184,4 +102,87 @@ int main(int argc, char** argv) {
     std::fflush(nullptr);
     std::_Exit(1);
   }
+}
+
+// What a study command does after its command line is read.
+int run(st::MpiSession& mpi, const StudyCommand& o) {
+  const bool coordinator = mpi.rank() == 0;
+  // Every rank reads the same file and fails the same way (an InputError: exit 2 on each).
+  st::StudyDefinition study = st::read_study(o.study_file, o.overrides);
+  const int n_workers = o.workers       ? *o.workers
+                        : study.workers ? *study.workers
+                                        : (mpi.distributed() ? mpi.size() : 1);
+  if (!study.diameters_per_round_given) study.search.diameters_per_round = n_workers;
+
+  st::RunnerConfig config;
+  config.study_directory = fs::absolute(o.output_dir).lexically_normal();
+  config.case_file = study.case_file;
+  if (study.base_case.layers.size() >= 2)
+    config.rear_wall_front_m = study.base_case.layers.back().front_m;
+  config.after_arrival_s = study.timing == st::TimingRule::transit
+                               ? study.after_arrival_s
+                               : 0.2 * study.base_case.end_time_s;
+  config.threads = st::case_threads(o.threads_per_case, mpi, n_workers);
+  std::string toolchain_error;
+  bool toolchain_found = true;
+  try {
+    config.toolchain = st::Toolchain::locate();
+  } catch (const std::exception& e) {
+    toolchain_found = false;
+    toolchain_error = e.what();
+    config.toolchain = {"sphield-layout", "sphield-solve", "sphield-post"};  // names for --dry-run
+  }
+  if (o.dry_run) {
+    if (coordinator)
+      print_plan(study, config, mpi.distributed() ? mpi.size() : n_workers, toolchain_found,
+                 toolchain_error);
+    return 0;
+  }
+  if (!toolchain_found) {
+    if (coordinator) std::cerr << "error: " << toolchain_error << "\n";
+    return 2;
+  }
+
+  if (mpi.distributed() && !coordinator) {
+    st::run_mpi_worker(mpi, config);
+    return 0;
+  }
+  return execute(mpi, o, study, config, n_workers);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  st::MpiSession mpi(argc, argv);
+  const sphield::core::MainSettings settings{.print = mpi.rank() == 0};
+  CLI::App app{
+      "sphield-study: ballistic limit curves by sweep and bisection over sphield-layout -> "
+      "sphield-solve -> sphield-post runs, on local worker processes or MPI ranks (mpirun). "
+      "A killed study resumes with the same command.",
+      "sphield-study"};
+  StudyCommand o;
+  app.add_option("STUDY", o.study_file, "study file (TOML)")->required();
+  app.add_option("-o,--output", o.output_dir,
+                 "study directory (created; resumed if it holds this study)")
+      ->required();
+  app.add_option("--workers", o.workers,
+                 "local worker processes, and diameters per bisection round unless the "
+                 "study sets diameters_per_round (default: study.workers, else 1; under "
+                 "mpirun the number of ranks)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--threads-per-case", o.threads_per_case,
+                 "solver threads per case (default max(1, cores / workers))")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--set", o.overrides,
+                 "KEY=VALUE override of the study file (TOML path, e.g. "
+                 "study.bisection.relative_tolerance=0.02); repeatable");
+  app.add_flag("--dry-run", o.dry_run,
+               "print the plan and the first round's commands, run nothing");
+  app.add_flag("--retry-failed", o.retry_failed, "rerun cases whose stored verdict is 'failed'");
+  app.add_option("--progress-interval", o.progress_interval,
+                 "seconds between progress lines (default 15)")
+      ->check(CLI::PositiveNumber);
+  sphield::core::add_version_flag(app);
+  return sphield::core::run_main(
+      app, argc, argv, [&] { return run(mpi, o); }, settings);
 }
