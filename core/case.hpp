@@ -69,7 +69,7 @@ struct SolverSettings {
   /// (metal_damage material) runs that simpler model instead (verification, comparisons).
   std::string material_model = "auto";
   /// Randles-Libersky normalisation of the velocity gradient. Off by default: on free surfaces of
-  /// hypervelocity debris a near-singular correction matrix destabilised runs (issue 3 note).
+  /// hypervelocity debris a near-singular correction matrix destabilised runs.
   bool gradient_correction = false;
   /// Momentum and energy equations as the virtual-power partner of the corrected velocity
   /// gradient: F_ij = V_i V_j (sigma_i C_i + sigma_j C_j) grad W_ij, de_i = sigma_i : L_i / rho_i

@@ -1,5 +1,5 @@
 #pragma once
-// Elastic-perfectly-plastic solid with a Mie-Grueneisen EOS (issue 3's strength model):
+// Elastic-perfectly-plastic solid with a Mie-Grueneisen EOS (the strength model without damage):
 //   hypoelastic deviatoric stress with the Jaumann rate  dS/dt = 2 G D' + W S - S W,
 //   J2 plasticity by radial return to the von Mises surface sqrt(3/2 S:S) = Y,
 //   a tension cutoff: when p < -p_cut the particle fails (no tension, no shear afterwards).

@@ -1,4 +1,4 @@
-// Tests for solver/materials/composite_damage (issue 5): the seed's orthotropic damage-tensor
+// Tests for solver/materials/composite_damage: the seed's orthotropic damage-tensor
 // model, eqs (9)-(16), at the material-point level.
 #include <toml++/toml.h>
 
@@ -22,7 +22,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// AS4/3501-6 ply (REFERENCE.md section 2; WWFE-I), transversely isotropic through the thickness.
+// AS4/3501-6 ply of the World-Wide Failure Exercise (WWFE-I: Soden, Hinton & Kaddour 1998, Compos.
+// Sci. Technol. 58:1011), transversely isotropic through the thickness.
 OrthotropicElasticity as4_ply() {
   OrthotropicElasticity e;
   e.young_1 = 126e9;
@@ -675,8 +676,8 @@ LaminateImpact run_laminate_impact(double v, double t_end) {
 
 TEST_CASE("symmetric plate impact on the CFRP laminate reproduces the Hugoniot pressure",
           "[verification][composite]") {
-  // REFERENCE.md section 3 with the CFRP Hugoniot of section 2 (Ryan et al. 2007):
-  // p = rho0 (c0 + s up) up, up = v/2. Tolerance 5 % (issue 5): the shocked laminate fails at
+  // A symmetric impact on the CFRP Hugoniot (Ryan et al. 2007, Adv. Space Res.):
+  // p = rho0 (c0 + s up) up, up = v/2. Tolerance 5 %: the shocked laminate fails at
   // once (its through-thickness strength is 0.2 GPa) and carries the EOS pressure alone; the
   // elastic precursor and SPH smoothing of the front sit inside the tolerance.
   for (const double v : {1000.0, 2000.0}) {

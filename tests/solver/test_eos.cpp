@@ -8,7 +8,7 @@
 using sphield::solver::MieGruneisen;
 
 namespace {
-// Al 6061-T6, Steinberg (1996) via REFERENCE.md section 2.
+// Al 6061-T6, Steinberg, UCRL-MA-106439 Change 1 (1996).
 MieGruneisen al6061() { return {2703.0, 5240.0, 1.40, 1.97}; }
 }  // namespace
 
@@ -23,8 +23,9 @@ TEST_CASE("Mie-Grueneisen reproduces the Hugoniot it was built on", "[unit][eos]
     // it satisfies identically: agreement to round-off (1e-9 relative).
     CHECK(p == Approx(eos.hugoniot_pressure(up)).epsilon(1e-9));
   }
-  // REFERENCE.md section 3: a symmetric impact at v gives up = v/2: 8.03 GPa at 1 km/s
-  // (up = 0.5 km/s) and 59.06 GPa at 5 km/s (up = 2.5 km/s); given to 3-4 digits, hence 2e-3.
+  // A symmetric impact on a linear Us-up Hugoniot at v gives up = v/2, p = rho0 (c0 + s up)
+  // up: 8.03 GPa at 1 km/s (up = 0.5 km/s) and 59.06 GPa at 5 km/s (up = 2.5 km/s); given to 3-4
+  // digits, hence 2e-3.
   CHECK(eos.hugoniot_pressure(500.0) == Approx(8.03e9).epsilon(2e-3));
   CHECK(eos.hugoniot_pressure(2500.0) == Approx(59.06e9).epsilon(2e-3));
 }

@@ -1,4 +1,4 @@
-// Tests for solver/materials/metal_damage (issue 4): the seed's eqs (1)-(8).
+// Tests for solver/materials/metal_damage: the seed's eqs (1)-(8).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -19,8 +19,8 @@ using namespace sphield::solver;
 
 namespace {
 
-// Al 6061-T6-like constants (Steinberg EOS and strength, REFERENCE.md); the damage constants are
-// round numbers chosen per test, not the calibrated library values.
+// Al 6061-T6-like constants (EOS and strength of Steinberg, UCRL-MA-106439 Change 1, 1996); the
+// damage constants are round numbers chosen per test, not the calibrated library values.
 MetalDamageParams aluminium() {
   MetalDamageParams p;
   p.eos = MieGruneisen{2703.0, 5240.0, 1.40, 1.97};
@@ -545,7 +545,7 @@ TEST_CASE("1-D heat conduction between two blocks matches the erf solution", "[v
   }
   WARN("conduction: " << sim.steps() << " steps, worst |T - T_erf| / (T2 - T1) = " << worst);
   REQUIRE(compared > 100);
-  // 2 % of the temperature step (issue 4): the SPH Laplacian's error at ~5 smoothing lengths of
+  // 2 % of the temperature step: the SPH Laplacian's error at ~5 smoothing lengths of
   // diffusion length; a conduction term off by a factor of 2 misses this by ~10 %.
   REQUIRE(worst < 0.02);
 }
@@ -555,7 +555,7 @@ TEST_CASE("closed plate impact with the full metal model conserves energy to 1 %
   // Symmetric Al 6061-T6 impact at 500 m/s, 2 mm flyer on a 4 mm target, 12 mm wide,
   // dx = 0.2 mm, to 2 us: the release waves meet in the target, omega nucleates and grows.
   // Total energy = kinetic + internal (e holds the thermal energy too; the model's T is a
-  // state variable, not a separate store). 1 %: time-integration error (issue 4).
+  // state variable, not a separate store). 1 %: time-integration error.
   const double dx = 2e-4;
   const auto mats = sphield::test::write_test_materials(sphield::test::temp_dir("metal-impact"));
   auto c = sphield::test::make_case(sphield::core::Dimension::planar, dx, 2e-6,

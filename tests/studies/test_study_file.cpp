@@ -59,7 +59,7 @@ TEST_CASE("a study file is read into SI with the BLE shield taken from the base 
   CHECK(w->rear_wall_thickness_m == Approx(3.2e-3));
   CHECK(w->rear_wall_yield_pa == Approx(57 * st::pa_per_ksi));
   CHECK(s.projectile_density_kg_m3 == Approx(2800.0));
-  // REFERENCE.md: d_c(7 km/s, 0 deg) = 0.6442 cm for this shield.
+  // Christiansen (1993) Whipple BLE: d_c(7 km/s, 0 deg) = 0.6442 cm for this shield.
   CHECK(s.ble_diameter(7000.0, 0.0) == Approx(0.6442e-2).epsilon(1e-3));
   CHECK(s.shield.rear_wall_density_kg_m3 == Approx(2851.0));
   CHECK(s.shield.intermediate_areal_density_kg_m2 == 0.0);
@@ -222,7 +222,8 @@ TEST_CASE("the shipped example studies read against the shipped cases and materi
     in_range += (v >= 2000.0 - 1e-9 && v <= 7000.0 + 1e-9) ? 1 : 0;
   CHECK(in_range >= 5);
   REQUIRE(std::holds_alternative<st::WhippleShield>(c93.ble));
-  // The case's materials give densities close to REFERENCE.md's (2.713 bumper, 2.8 projectile):
+  // The case's materials give densities close to the BLE's test shield (2.713 bumper, 2.8
+  // projectile):
   // d_c(7 km/s) = 0.6442 cm within 2 %.
   CHECK(c93.ble_diameter(7000.0, 0.0) == Approx(0.6442e-2).epsilon(0.02));
   const st::StudyDefinition demo = st::read_study(examples / "whipple-c93-demo.toml");

@@ -1,4 +1,4 @@
-# sphield-calibrate-spall: fits the metal_damage spall constants (issue 4; see
+# sphield-calibrate-spall: fits the metal_damage spall constants (see
 # studies/calibration/README.md). Added from the top level with add_subdirectory(tools/calibrate-spall).
 # The 1-D flyer-plate model is a library of its own: the tests check the shipped calibration with it.
 add_library(sphield_flyer_plate STATIC flyer_plate.cpp)

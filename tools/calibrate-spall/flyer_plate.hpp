@@ -1,6 +1,6 @@
 #pragma once
 // 1-D flyer-plate spall test with the metal_damage model (seed eqs 1-8), for calibrating the
-// damage constants against measured spall strengths (issue 4).
+// damage constants against measured spall strengths.
 //
 // Method: a Lagrangian finite-difference hydrocode in uniaxial strain (von Neumann-Richtmyer
 // staggered grid, leapfrog, linear + quadratic artificial viscosity q). Each cell calls
