@@ -15,6 +15,8 @@ add_library(sphield_solver
   pair/passes_baseline.cpp
   pair/passes_avx2_fma.cpp
   detail/checkpoint_io.cpp
+  ghosts.cpp
+  particle_fields.cpp
   simulation.cpp
   run_output.cpp
 )

@@ -31,6 +31,8 @@ struct PointsView {
 };
 
 /// Neighbours j != i with |x_i - x_j| < radius, for query particles i < n_query among all points.
+/// eq (20): the particle sums run over these candidates only, the kernel having compact support
+/// (W = 0 for |x - x'| >= 2h, eq (17)'s first requirement): radius = 2 h_max (1 + skin).
 void build_neighbour_list(const PointsView& points, std::size_t n_query, double radius,
                           NeighbourList& out);
 

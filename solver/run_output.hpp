@@ -1,5 +1,5 @@
 #pragma once
-// A run: the time loop around a Simulation with its outputs (DESIGN.md):
+// A run: the time loop around a Simulation with its outputs (docs/outputs.md):
 //   RUN/summary.json            particles, steps, simulated_time_s, wall_seconds, threads,
 //                               particle_steps_per_second, energy {initial_j, final_j,
 //                               relative_error}, momentum {initial_kg_m_s, final_kg_m_s}, status,

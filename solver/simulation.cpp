@@ -16,6 +16,7 @@
 #include "core/particle_file.hpp"
 #include "solver/detail/checkpoint_io.hpp"
 #include "solver/detail/positive_part.hpp"
+#include "solver/particle_fields.hpp"
 
 namespace sphield::solver {
 namespace {
@@ -96,41 +97,16 @@ Simulation::Simulation(const core::Case& c, const core::ParticleSet& layout) : c
   }
   n_ = layout.size();
   if (n_ == 0) throw core::InputError("layout holds no particles");
-  for (int d = 0; d < 3; ++d) {
-    x_[d].resize(n_);
-    v_[d].resize(n_);
-    a_[d].assign(n_, 0.0);
-  }
-  m_ = layout.mass;
-  h_ = layout.smoothing_length;
-  h0_ = layout.smoothing_length;
-  rho_ = layout.density;
-  rho_init_ = layout.density;
-  body_ = layout.body;
-  material_ = layout.material;
-  id_.resize(n_);
-  e_.assign(n_, 0.0);
-  de_.assign(n_, 0.0);
-  failed_.assign(n_, 0);
-  state_.resize(n_);
+  ParticleFields::load_layout(*this, layout);  // every field: sized, and read if in the layout
   for (std::size_t i = 0; i < n_; ++i) {
-    for (int d = 0; d < 3; ++d) {
-      x_[d][i] = layout.position[i][static_cast<std::size_t>(d)];
-      v_[d][i] = layout.velocity[i][static_cast<std::size_t>(d)];
-    }
     id_[i] = static_cast<std::int32_t>(i);
     state_[i].density = rho_[i];
     state_[i].temperature = c.solver.initial_temperature_k;
   }
-  // Optional fields carried by a layout (e.g. a restart from a snapshot).
-  if (auto it = layout.scalars.find("specific_internal_energy"); it != layout.scalars.end())
-    e_ = it->second;
+  // The temperature carried by a layout (e.g. a restart from a snapshot).
   if (auto it = layout.scalars.find("temperature"); it != layout.scalars.end())
     for (std::size_t i = 0; i < n_; ++i) state_[i].temperature = it->second[i];
-  if (c.solver.hourglass_stiffness > 0) {  // the layout is the reference configuration
-    for (int d = 0; d < 3; ++d) X0_[d] = x_[d];
-    F_.assign(n_, Mat3::Identity());
-  }
+  if (!F_.empty()) F_.assign(n_, Mat3::Identity());  // the layout is the reference (X0_)
   initialise_derived();
   compute_initial_rates();
 }
@@ -138,8 +114,11 @@ Simulation::Simulation(const core::Case& c, const core::ParticleSet& layout) : c
 void Simulation::initialise_derived() {
   dim_ = core::spatial_dimension(case_.dimension);
   axi_ = case_.dimension == core::Dimension::axisymmetric;
-  mirror_x_ = axi_ || case_.symmetry != core::Symmetry::none;
-  mirror_y_ = case_.symmetry == core::Symmetry::quarter;
+  ghosts_.set_mirrors(axi_ || case_.symmetry != core::Symmetry::none,
+                      case_.symmetry == core::Symmetry::quarter);
+  // eq (17), eq (18), eq (19): the kernel W(x - x', h) of the kernel estimate (17), zero for
+  // |x - x'| >= 2h, normalised to unit integral (18), a delta function as h -> 0 (19); its
+  // shapes and normalisations are in solver/kernels.hpp.
   kernel_.emplace(case_.solver.kernel, dim_);
   density_floor_factor_ = std::pow(0.5, dim_);  // (h0 / h_max)^d with h_max = 2 h0
   q0_shape_ = kernel_->shape(1.0 / case_.smoothing_length_factor);
@@ -168,39 +147,32 @@ void Simulation::initialise_derived() {
     if (auto* comp = std::get_if<CompositeDamageModel>(&body_material_.back().model))
       comp->set_dimension(dim_);
   }
+  ParticleFields::reset_derived(*this);  // the fields a restart recomputes, and per-step ones
+  // solver.heat_conduction: a factor on every material's conductivity (1: as in the material
+  // files, 0: no conduction).
+  const double conduction_factor = case_.solver.heat_conduction;
   thermal_ = false;
-  kappa_.assign(n_, 0.0);
   for (std::size_t i = 0; i < n_; ++i) {
     const auto b = static_cast<std::size_t>(body_[i]);
     if (b >= body_material_.size())
       throw core::InputError(fmt::format("particle {} has body id {} out of range", i, b));
-    kappa_[i] = case_.solver.heat_conduction > 0 ? model_conductivity(body_material_[b]) : 0.0;
+    kappa_[i] = conduction_factor * model_conductivity(body_material_[b]);
     if (kappa_[i] > 0) thermal_ = true;
   }
-  p_.assign(n_, 0.0);
-  cs_.assign(n_, 0.0);
-  vol_.assign(n_, 0.0);
-  temp_.assign(n_, 0.0);
-  for (auto& c : P_) c.assign(n_, 0.0);
-  for (auto& c : R_) c.assign(n_, 0.0);
-  failed_.assign(n_, 0);
   for (std::size_t i = 0; i < n_; ++i) {
+    // eq (20): the particle volume m_j / rho_j (axisymmetric: m_j / (2 pi r_j rho_j)).
     vol_[i] = m_[i] / (rho_[i] * (axi_ ? two_pi * std::max(x_[0][i], 0.25 * h0_[i]) : 1.0));
     temp_[i] = state_[i].temperature;
     p_[i] = state_[i].pressure;
     failed_[i] = state_[i].failed ? 1 : 0;
   }
-  L_.assign(n_, Mat3::Zero());
   body_shear_.assign(nbody, 0.0);
   if (case_.solver.hourglass_stiffness > 0) {
-    if (mirror_x_)
+    if (ghosts_.mirror_x())
       throw core::InputError(
           "solver.hourglass_stiffness works in planar and 3-D cases without symmetry planes only");
     for (std::size_t b = 0; b < nbody; ++b) body_shear_[b] = model_shear_modulus(body_material_[b]);
   }
-  cond_.assign(n_, 0.0);
-  grad_t2_.assign(n_, 0.0);
-  vsig_.assign(n_, 0.0);
   force_rebuild_ = true;
 }
 
@@ -208,142 +180,21 @@ void Simulation::initialise_derived() {
 // Neighbours, sorting, ghosts
 
 void Simulation::permute(const std::vector<std::uint32_t>& order) {
-  // Gathers into a scratch array of the same type and swaps, so the old storage becomes the
-  // next scratch: no allocation (and no page faults) once every array has been permuted once.
-  auto apply = [&](auto& vec, auto& scratch) {
-    scratch.resize(n_);
-    const auto n = static_cast<std::int64_t>(n_);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < n; ++k)
-      scratch[static_cast<std::size_t>(k)] = vec[order[static_cast<std::size_t>(k)]];
-    vec.swap(scratch);
-  };
-  for (int d = 0; d < 3; ++d) {
-    x_[d].resize(n_);
-    v_[d].resize(n_);
-    a_[d].resize(n_);
-    apply(x_[d], scratch_double_);
-    apply(v_[d], scratch_double_);
-    apply(a_[d], scratch_double_);
-  }
-  for (auto* f : {&m_, &h_, &h0_, &rho_, &rho_init_, &e_, &de_, &kappa_, &vol_, &temp_}) {
-    f->resize(n_);
-    apply(*f, scratch_double_);
-  }
-  body_.resize(n_);
-  material_.resize(n_);
-  id_.resize(n_);
-  failed_.resize(n_);
-  apply(body_, scratch_int_);
-  apply(material_, scratch_int_);
-  apply(id_, scratch_int_);
-  apply(failed_, scratch_byte_);
-  if (!fixed_.empty()) apply(fixed_, scratch_byte_);
-  apply(state_, scratch_state_);
-  if (!F_.empty()) {
-    for (auto& X : X0_) apply(X, scratch_double_);
-    apply(F_, scratch_mat_);
-  }
+  ParticleFields::permute(*this, order);
 }
 
 void Simulation::make_ghosts() {
-  ghost_source_.clear();
-  ghost_mirror_.clear();
-  const double r = list_radius_;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const bool nx = mirror_x_ && x_[0][i] < r;
-    const bool ny = mirror_y_ && x_[1][i] < r;
-    if (nx) {
-      ghost_source_.push_back(static_cast<std::uint32_t>(i));
-      ghost_mirror_.push_back(1);
-    }
-    if (ny) {
-      ghost_source_.push_back(static_cast<std::uint32_t>(i));
-      ghost_mirror_.push_back(2);
-    }
-    if (nx && ny) {
-      ghost_source_.push_back(static_cast<std::uint32_t>(i));
-      ghost_mirror_.push_back(3);
-    }
-    if (periodic_x_) {
-      if (x_[0][i] < periodic_lo_ + r) {
-        ghost_source_.push_back(static_cast<std::uint32_t>(i));
-        ghost_mirror_.push_back(4);
-      }
-      if (x_[0][i] >= periodic_hi_ - r) {
-        ghost_source_.push_back(static_cast<std::uint32_t>(i));
-        ghost_mirror_.push_back(8);
-      }
-    }
-  }
-  n_total_ = n_ + ghost_source_.size();
-  for (int d = 0; d < 3; ++d) {
-    x_[d].resize(n_total_);
-    v_[d].resize(n_total_);
-  }
-  for (auto* f : {&m_, &h_, &rho_, &cs_, &vol_, &temp_, &kappa_, &p_}) f->resize(n_total_);
-  for (auto& c : P_) c.resize(n_total_);
-  for (auto& c : R_) c.resize(n_total_);
-  body_.resize(n_total_);
-  failed_.resize(n_total_);
-  if (case_.solver.force_correction && case_.solver.gradient_correction)
-    corr_.resize(n_total_, Mat3::Identity());
-  for (std::size_t g = n_; g < n_total_; ++g) {
-    const auto s = ghost_source_[g - n_];
-    m_[g] = m_[s];
-    body_[g] = body_[s];
-    kappa_[g] = kappa_[s];
-  }
+  ghosts_.make(x_[0].data(), x_[1].data(), n_, list_radius_);
+  n_total_ = n_ + ghosts_.size();
+  ParticleFields::make_ghost_arrays(*this);
 }
 
 void Simulation::refresh_ghost_kinematics() {
-  const auto ghosts = static_cast<std::int64_t>(n_total_ - n_);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t gg = 0; gg < ghosts; ++gg) {
-    const std::size_t g = n_ + static_cast<std::size_t>(gg);
-    const auto s = ghost_source_[g - n_];
-    const auto mask = ghost_mirror_[g - n_];
-    const double sx = (mask & 1) ? -1.0 : 1.0, sy = (mask & 2) ? -1.0 : 1.0;
-    const double shift = (mask & 4)   ? periodic_hi_ - periodic_lo_
-                         : (mask & 8) ? periodic_lo_ - periodic_hi_
-                                      : 0.0;
-    x_[0][g] = sx * x_[0][s] + shift;
-    x_[1][g] = sy * x_[1][s];
-    x_[2][g] = x_[2][s];
-    v_[0][g] = sx * v_[0][s];
-    v_[1][g] = sy * v_[1][s];
-    v_[2][g] = v_[2][s];
-    h_[g] = h_[s];
-    rho_[g] = rho_[s];
-    vol_[g] = vol_[s];
-    temp_[g] = temp_[s];
-    failed_[g] = failed_[s];
-  }
+  ParticleFields::copy_to_ghosts(*this, GhostCopy::kinematics);
 }
 
 void Simulation::refresh_ghost_stress() {
-  const auto ghosts = static_cast<std::int64_t>(n_total_ - n_);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t gg = 0; gg < ghosts; ++gg) {
-    const std::size_t g = n_ + static_cast<std::size_t>(gg);
-    const auto s = ghost_source_[g - n_];
-    const auto mask = ghost_mirror_[g - n_];
-    const double sx = (mask & 1) ? -1.0 : 1.0, sy = (mask & 2) ? -1.0 : 1.0;
-    const double sign[6] = {1, 1, 1, sx * sy, sx, sy};
-    for (int c = 0; c < 6; ++c) {
-      P_[c][g] = sign[c] * P_[c][s];
-      R_[c][g] = sign[c] * R_[c][s];
-    }
-    cs_[g] = cs_[s];
-    p_[g] = p_[s];
-    failed_[g] = failed_[s];
-    if (!corr_.empty()) {
-      // Mirror S = diag(sx, sy, 1): C_ghost = S C S (a periodic shift leaves C unchanged).
-      const double sg[3] = {sx, sy, 1.0};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) corr_[g](a, b) = sg[a] * sg[b] * corr_[s](a, b);
-    }
-  }
+  ParticleFields::copy_to_ghosts(*this, GhostCopy::stress);
 }
 
 void Simulation::rebuild_neighbours() {
@@ -351,6 +202,8 @@ void Simulation::rebuild_neighbours() {
   const auto n = static_cast<std::int64_t>(n_);
 #pragma omp parallel for reduction(max : hmax) schedule(static)
   for (std::int64_t i = 0; i < n; ++i) hmax = std::max(hmax, h_[static_cast<std::size_t>(i)]);
+  // eq (20)'s sums reach the kernel's support 2h (eq 17): the list holds every pair within it,
+  // with a skin so that it serves several steps.
   list_radius_ = kernel_support * hmax * (1.0 + case_.solver.neighbour_skin);
   // Sort real particles along a Morton curve for locality (deterministic order).
   {
@@ -389,10 +242,6 @@ void Simulation::rebuild_neighbours() {
   for (std::int64_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d)
       x_build_[d][static_cast<std::size_t>(i)] = x_[d][static_cast<std::size_t>(i)];
-  L_.resize(n_);
-  cond_.resize(n_);
-  grad_t2_.resize(n_);
-  vsig_.resize(n_);
   force_rebuild_ = false;
 }
 
@@ -567,7 +416,9 @@ void Simulation::update_materials(double dt) {
     in.density = rho_[i];
     in.specific_internal_energy = e_[i] + 0.5 * dt * de_[i];  // predicted e^{n+1}
     in.conduction_heating = thermal_ ? cond_[i] : 0.0;
-    in.temperature_gradient_sq = thermal_ ? grad_t2_[i] : 0.0;
+    // The material's thermal dissipation d_T = kappa |grad T|^2 / T (eq 8) takes its own kappa:
+    // solver.heat_conduction's factor on kappa enters through this product.
+    in.temperature_gradient_sq = thermal_ ? case_.solver.heat_conduction * grad_t2_[i] : 0.0;
     MaterialPoint& mp = state_[i];
     const auto& mat = body_material_[static_cast<std::size_t>(body_[i])];
     cs_[i] = std::visit([&](const auto& model) { return model.update(in, mp); }, mat.model);
@@ -580,7 +431,7 @@ void Simulation::update_materials(double dt) {
     const double r_eff = axi_ ? std::max(x_[0][i], 0.25 * h0_[i]) : 1.0;
     double gen_rho = rho_[i];
     if (axi_) gen_rho *= two_pi * r_eff;
-    vol_[i] = m_[i] / gen_rho;
+    vol_[i] = m_[i] / gen_rho;  // eq (20): the weight m_j / rho_j of particle j in the sums
     Mat3 sigma = mp.deviatoric_stress - mp.pressure * Mat3::Identity();
     double scale = 1.0 / (rho_[i] * rho_[i]);
     if (axi_) scale /= two_pi * r_eff;
@@ -612,7 +463,7 @@ double Simulation::max_relative_displacement(double max_disp2, const double lo[3
   // which halves the rebuilds of an impact's first microseconds. Mirror ghosts move by the
   // mirrored displacement, so the box is made symmetric in each mirrored direction.
   double box_lo[3] = {lo[0], lo[1], lo[2]}, box_hi[3] = {hi[0], hi[1], hi[2]};
-  const bool mirrored[3] = {mirror_x_, mirror_y_, false};
+  const bool mirrored[3] = {ghosts_.mirror_x(), ghosts_.mirror_y(), false};
   double diag2 = 0;
   for (int d = 0; d < dim_; ++d) {
     if (mirrored[d]) {
@@ -696,19 +547,7 @@ double Simulation::step(double limit) {
       }
     }
   }
-  if (periodic_x_) {
-    const double len = periodic_hi_ - periodic_lo_;
-    for (std::size_t i = 0; i < n_; ++i) {
-      if (x_[0][i] < periodic_lo_) {
-        x_[0][i] += len;
-        force_rebuild_ = true;
-      }
-      if (x_[0][i] >= periodic_hi_) {
-        x_[0][i] -= len;
-        force_rebuild_ = true;
-      }
-    }
-  }
+  if (ghosts_.wrap_periodic(x_[0].data(), n_)) force_rebuild_ = true;
   apply_mirror_velocities();  // a clamp's image velocities, for this step's rates
   const double margin = list_radius_ - kernel_support * hmax;
   if (force_rebuild_ || max_relative_displacement(max_disp2, disp_lo, disp_hi) >= margin) {
@@ -745,9 +584,7 @@ double Simulation::step(double limit) {
 void Simulation::set_periodic_x(double lo, double hi) {
   if (case_.dimension != core::Dimension::planar)
     throw std::invalid_argument("periodic x needs a planar run");
-  periodic_x_ = true;
-  periodic_lo_ = lo;
-  periodic_hi_ = hi;
+  ghosts_.set_periodic_x(lo, hi);
   compute_initial_rates();
 }
 
@@ -865,69 +702,11 @@ std::optional<std::string> Simulation::health() const {
   return std::nullopt;
 }
 
-core::ParticleSet Simulation::snapshot() const {
-  core::ParticleSet s = layout_meta_;
-  s.time_s = time_;
-  s.resize(n_);
-  std::vector<std::size_t> where(n_);
-  for (std::size_t i = 0; i < n_; ++i) where[static_cast<std::size_t>(id_[i])] = i;
-  const char* names[] = {"specific_internal_energy",
-                         "temperature",
-                         "volume_damage",
-                         "shear_damage",
-                         "specific_dissipation",
-                         "failed",
-                         "plastic_strain",
-                         "sound_speed",
-                         "damage_x",
-                         "damage_y",
-                         "damage_xy",
-                         "damage_z",
-                         "damage_xz",
-                         "damage_yz"};
-  for (const char* nm : names) s.scalars[nm].resize(n_);
-  auto& dev = s.tensors["deviatoric_stress"];
-  dev.resize(n_);
-  for (std::size_t k = 0; k < n_; ++k) {
-    const std::size_t i = where[k];
-    const auto& mp = state_[i];
-    for (int d = 0; d < 3; ++d) {
-      s.position[k][static_cast<std::size_t>(d)] = d < dim_ ? x_[d][i] : 0.0;
-      s.velocity[k][static_cast<std::size_t>(d)] = d < dim_ ? v_[d][i] : 0.0;
-    }
-    s.mass[k] = m_[i];
-    s.volume[k] = m_[i] / rho_[i];
-    s.smoothing_length[k] = h_[i];
-    s.density[k] = rho_[i];
-    s.pressure[k] = mp.pressure;
-    s.material[k] = material_[i];
-    s.body[k] = body_[i];
-    s.scalars["specific_internal_energy"][k] = e_[i];
-    s.scalars["temperature"][k] = mp.temperature;
-    s.scalars["volume_damage"][k] = mp.volume_damage;
-    s.scalars["shear_damage"][k] = mp.shear_damage;
-    s.scalars["specific_dissipation"][k] = mp.specific_dissipation;
-    s.scalars["failed"][k] = mp.failed ? 1.0 : 0.0;
-    s.scalars["plastic_strain"][k] = mp.plastic_strain;
-    s.scalars["sound_speed"][k] = cs_[i];
-    s.scalars["damage_x"][k] = mp.damage_x;
-    s.scalars["damage_y"][k] = mp.damage_y;
-    s.scalars["damage_xy"][k] = mp.damage_xy;
-    s.scalars["damage_z"][k] = mp.damage_z;
-    s.scalars["damage_xz"][k] = mp.damage_xz;
-    s.scalars["damage_yz"][k] = mp.damage_yz;
-    const Mat3& S = mp.deviatoric_stress;
-    dev[k] = {S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2)};
-  }
-  if (dim_ == 2) {
-    s.scalars.erase("damage_xz");
-    s.scalars.erase("damage_yz");
-  }  // damage_z: hoop/out-of-plane
-  return s;
-}
+core::ParticleSet Simulation::snapshot() const { return ParticleFields::snapshot(*this); }
 
 // ---------------------------------------------------------------------------------------------
-// Checkpoints: every state variable in the current (sorted) order, doubles bit for bit.
+// Checkpoints: every checkpointed particle field (solver/particle_fields.hpp) in the current
+// (sorted) order, doubles bit for bit, and the run bookkeeping.
 
 void Simulation::write_checkpoint(const std::filesystem::path& file) const {
   detail::CheckpointData cp;
@@ -936,37 +715,7 @@ void Simulation::write_checkpoint(const std::filesystem::path& file) const {
   cp.step = step_;
   cp.dt = dt_;
   cp.n = n_;
-  auto put = [&](const std::string& name, const std::vector<double>& v) {
-    cp.doubles["p_" + name] =
-        std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n_));
-  };
-  for (int d = 0; d < 3; ++d) {
-    put(fmt::format("x{}", d), x_[d]);
-    put(fmt::format("v{}", d), v_[d]);
-    put(fmt::format("a{}", d), a_[d]);
-  }
-  put("m", m_);
-  put("h", h_);
-  put("h0", h0_);
-  put("rho", rho_);
-  put("e", e_);
-  put("de", de_);
-  put("rho_init", rho_init_);
-  cp.ints["body"] =
-      std::vector<std::int32_t>(body_.begin(), body_.begin() + static_cast<std::ptrdiff_t>(n_));
-  cp.ints["material"] = material_;
-  cp.ints["id"] = id_;
-  std::vector<double> st(n_ * detail::material_point_doubles);
-  for (std::size_t i = 0; i < n_; ++i)
-    detail::pack(state_[i], &st[i * detail::material_point_doubles]);
-  cp.doubles["material_state"] = std::move(st);
-  if (!F_.empty()) {
-    for (int d = 0; d < 3; ++d) put(fmt::format("X0_{}", d), X0_[d]);
-    std::vector<double> f(n_ * 9);
-    for (std::size_t i = 0; i < n_; ++i)
-      for (int k = 0; k < 9; ++k) f[i * 9 + static_cast<std::size_t>(k)] = F_[i](k / 3, k % 3);
-    cp.doubles["deformation_gradient"] = std::move(f);
-  }
+  ParticleFields::save(*this, cp);
   for (const auto& [key, value] : run_info) cp.doubles["info_" + key] = {value};
   detail::write_checkpoint_file(file, cp);
 }
@@ -979,51 +728,12 @@ Simulation Simulation::from_checkpoint(const core::Case& c, const std::filesyste
   s.n_ = cp.n;
   s.time_ = cp.time;
   s.step_ = cp.step;
-  s.dt_ = cp.dt;
-  auto get = [&](const std::string& name) {
-    const auto it = cp.doubles.find("p_" + name);
-    if (it == cp.doubles.end() || it->second.size() != cp.n)
-      throw core::InputError(file.string() + ": checkpoint lacks field " + name);
-    return it->second;
-  };
-  for (int d = 0; d < 3; ++d) {
-    s.x_[d] = get(fmt::format("x{}", d));
-    s.v_[d] = get(fmt::format("v{}", d));
-    s.a_[d] = get(fmt::format("a{}", d));
-  }
-  s.m_ = get("m");
-  s.h_ = get("h");
-  s.h0_ = get("h0");
-  s.rho_ = get("rho");
-  s.e_ = get("e");
-  s.de_ = get("de");
-  s.rho_init_ = cp.doubles.count("p_rho_init") ? get("rho_init")
-                                               : s.rho_;  // older checkpoints: no floor history
-  s.body_ = cp.ints.at("body");
-  s.material_ = cp.ints.at("material");
-  s.id_ = cp.ints.at("id");
+  ParticleFields::restore(s, cp, c, file);
   for (const auto& [key, value] : cp.doubles) {
     if (key.rfind("info_", 0) == 0 && value.size() == 1) s.run_info[key.substr(5)] = value[0];
   }
-  s.state_.resize(s.n_);
-  const auto& st = cp.doubles.at("material_state");
-  for (std::size_t i = 0; i < s.n_; ++i)
-    detail::unpack(&st[i * detail::material_point_doubles], s.state_[i]);
-  if (c.solver.hourglass_stiffness > 0) {
-    for (int d = 0; d < 3; ++d) s.X0_[d] = get(fmt::format("X0_{}", d));
-    const auto it = cp.doubles.find("deformation_gradient");
-    if (it == cp.doubles.end() || it->second.size() != 9 * cp.n)
-      throw core::InputError(
-          file.string() +
-          ": checkpoint lacks field deformation_gradient (needed by solver.hourglass_stiffness)");
-    s.F_.resize(s.n_);
-    for (std::size_t i = 0; i < s.n_; ++i)
-      for (int k = 0; k < 9; ++k)
-        s.F_[i](k / 3, k % 3) = it->second[i * 9 + static_cast<std::size_t>(k)];
-  }
-  const double dt = s.dt_;
   s.initialise_derived();
-  s.dt_ = dt;
+  s.dt_ = cp.dt;
   // Derived arrays as the uninterrupted run holds them; the first step re-sorts and rebuilds
   // the neighbour list, as the uninterrupted run does after writing its checkpoint.
   s.force_rebuild_ = true;

@@ -32,11 +32,13 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/case.hpp"
 #include "core/particle_set.hpp"
 #include "solver/detail/neighbour_records.hpp"
+#include "solver/ghosts.hpp"
 #include "solver/kernels.hpp"
 #include "solver/materials/material_library.hpp"
 #include "solver/neighbours.hpp"
@@ -107,6 +109,8 @@ class Simulation {
   [[nodiscard]] const std::vector<std::int32_t>& ids() const { return id_; }
   [[nodiscard]] const std::vector<double>& masses() const { return m_; }
   [[nodiscard]] const core::Case& case_definition() const { return case_; }
+  /// The boundaries and the ghosts of the current neighbour list (indices size() and up).
+  [[nodiscard]] const Ghosts& ghosts() const { return ghosts_; }
 
   /// Whether this build and CPU can run the AVX2 + FMA build of the pair passes (x86-64 with
   /// both; the environment variable SPHIELD_ISA=baseline turns it off for a run).
@@ -117,6 +121,9 @@ class Simulation {
   [[nodiscard]] bool fma_passes() const { return fma_; }
 
  private:
+  // The particle fields' declaration and the operations that iterate it (sizing, re-sorting,
+  // ghosts, snapshots, checkpoints): solver/particle_fields.hpp.
+  friend struct ParticleFields;
   Simulation() = default;
   void initialise_derived();
   void rebuild_neighbours();
@@ -154,14 +161,12 @@ class Simulation {
   std::vector<std::uint8_t> fixed_;  // per real particle; empty when none is fixed
   std::vector<std::int32_t>
       fixed_mirror_by_id_;  // by layout id: mirror source, -1 none; empty: none
-  bool periodic_x_ = false;
-  double periodic_lo_ = 0, periodic_hi_ = 0;
 
   core::Case case_;
   core::ParticleSet layout_meta_;  // names, case text, dimension (no particle data)
   int dim_ = 2;
   bool axi_ = false;
-  bool mirror_x_ = false, mirror_y_ = false;
+  Ghosts ghosts_;  // mirror planes, periodic boundary, the ghosts of the current list
   std::optional<Kernel> kernel_;
   std::vector<Material> body_material_;  // by body id
   bool thermal_ = false;
@@ -170,7 +175,9 @@ class Simulation {
 
   std::size_t n_ = 0;        // real particles
   std::size_t n_total_ = 0;  // real + ghosts
-  // SoA particle fields; indices >= n_ are ghosts (mirror images of ghost_source_).
+  // The particle fields (SoA, one vector per component), each declared with its unit, role,
+  // ghosts and datasets in solver/particle_fields.hpp; in the ghosted ones, indices >= n_ are
+  // ghosts (images of real particles, ghosts_).
   std::vector<double> x_[3], v_[3], a_[3], x_build_[3];
   std::vector<double> m_, h_, h0_, rho_, e_, de_, cs_, vol_, temp_, kappa_, p_;
   std::vector<double> rho_init_;        // layout density (the density floor's reference)
@@ -187,8 +194,6 @@ class Simulation {
   std::vector<double> body_shear_;
   std::vector<Mat3> corr_;  // force_correction: C_i (corrected grad = C_i grad W), real + ghosts
   std::vector<double> cond_, grad_t2_, vsig_, drho_trace_, dh_trace_;
-  std::vector<std::uint32_t> ghost_source_;
-  std::vector<std::uint8_t> ghost_mirror_;  // bit 0: x -> -x, bit 1: y -> -y
   NeighbourList nbr_;
   // Pairs inside the kernel support found by this step's gradient pass (laid out like nbr_,
   // pair_lower_[i] + pair_count_[i] of them from nbr_.offsets[i], see below): neighbour, grad-W
@@ -244,11 +249,10 @@ class Simulation {
       return force2_;
   }
   std::vector<double> a_old_[3];
-  std::vector<double> scratch_double_;  // permute() work arrays
-  std::vector<std::int32_t> scratch_int_;
-  std::vector<std::uint8_t> scratch_byte_;
-  std::vector<MaterialPoint> scratch_state_;
-  std::vector<Mat3> scratch_mat_;
+  // permute()'s work arrays, one per element type of the particle fields.
+  std::tuple<std::vector<double>, std::vector<std::int32_t>, std::vector<std::uint8_t>,
+             std::vector<MaterialPoint>, std::vector<Mat3>>
+      permute_scratch_;
   std::uint64_t rebuilds_ = 0;
   double list_radius_ = 0;
   bool force_rebuild_ = true;

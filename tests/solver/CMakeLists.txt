@@ -9,6 +9,8 @@ sphield_add_tests(sphield-tests-solver
     test_elastic_plastic.cpp
     test_verification.cpp
     test_run_output.cpp
+    test_particle_fields.cpp
+    test_heat_conduction.cpp
   LIBS sphield::solver sphield::geometry)
 
 # Material models of the seed (metals eqs 1-8, composites eqs 9-16).
