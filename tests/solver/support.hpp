@@ -75,7 +75,7 @@ inline core::Case make_case(core::Dimension dim, double spacing, double end_time
     c.layers.push_back(l);
   }
   c.output.snapshot_every_s = end_time;
-  c.solver.material_model = "elastic_plastic";  // issue 3's strength model for the metals
+  c.solver.material_model = "elastic_plastic";  // the metals' simpler strength model
   return c;
 }
 

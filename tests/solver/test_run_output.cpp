@@ -1,6 +1,6 @@
-// The run's outputs (solver/run_output.hpp): summary.json carries DESIGN.md's keys and the
-// build's provenance (sphield_version, git_revision); checkpoints are validated on reading; a
-// run directory holds one run.
+// The run's outputs (solver/run_output.hpp): summary.json carries the documented keys
+// (docs/outputs.md) and the build's provenance (sphield_version, git_revision); checkpoints are
+// validated on reading; a run directory holds one run.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -48,7 +48,7 @@ core::Case small_case(const std::filesystem::path& dir) {
 
 }  // namespace
 
-TEST_CASE("summary.json carries DESIGN.md's keys and the build's version and git revision",
+TEST_CASE("summary.json carries the documented keys and the build's version and git revision",
           "[unit][run_output]") {
   const auto dir = test::temp_dir("run-output");
   const auto c = small_case(dir);

@@ -1,5 +1,7 @@
-// Verification of the SPH core against analytic answers (REFERENCE.md section 3) and
-// conservation laws. Each problem is sized to run in seconds on 2 cores; tolerances say why.
+// Verification of the SPH core against analytic answers (Sod's shock tube with Toro's exact
+// Riemann solution, the linear Hugoniot with Steinberg's 6061-T6 constants, thin-plate theory for
+// Gray, Monaghan & Swift's oscillating plate) and conservation laws. Each problem is sized to run
+// in seconds on 2 cores; tolerances say why.
 #include <omp.h>
 
 #include <algorithm>
@@ -116,9 +118,12 @@ SodResult run_sod(double dx) {
 
 }  // namespace
 
-TEST_CASE("exact Riemann solver reproduces REFERENCE.md's Sod numbers", "[unit][analytic]") {
+TEST_CASE("exact Riemann solver reproduces Toro's star state of Sod's problem",
+          "[unit][analytic]") {
   const solver::analytic::RiemannSolution s({1, 0, 1}, {0.125, 0, 0.1}, 1.4);
-  // REFERENCE.md section 3 values are given to 5 digits.
+  // Sod (1978, J. Comput. Phys. 27:1), exact solution: E. F. Toro, Riemann Solvers and Numerical
+  // Methods for Fluid Dynamics (3rd ed., 2009), Table 4.3, Test 1, given to 5 digits; the shock
+  // speed follows from them (Rankine-Hugoniot).
   CHECK(s.pressure_star() == Approx(0.30313).epsilon(1e-4));
   CHECK(s.velocity_star() == Approx(0.92745).epsilon(1e-4));
   CHECK(s.right_shock_speed() == Approx(1.75216).epsilon(1e-4));
@@ -126,13 +131,14 @@ TEST_CASE("exact Riemann solver reproduces REFERENCE.md's Sod numbers", "[unit][
   CHECK(s.sample(1.0).density == Approx(0.26557).epsilon(1e-4));
 }
 
-// Was hidden (issue 3: u* 15 % low, a gap at the rarefaction head): the variable smoothing
+// Once hidden (u* 15 % low, a gap at the rarefaction head): the variable smoothing
 // length shrank where the gas expanded (sign of dh/dt, fixed in the solver); measured before the
 // fix u* 0.678, p* 0.290, shock 0.802. About 3 s on one core.
 TEST_CASE("Sod shock tube: plateau, shock position and convergence", "[verification][sod]") {
   const auto coarse = run_sod(0.01);
   const auto fine = run_sod(0.005);
-  // Plateau within 2 % (issue 3); shock within one smoothing length; L1 error falls.
+  // Plateau within 2 %; shock (at 0.85043 at t = 0.2, Toro's shock speed 1.75216) within one
+  // smoothing length; L1 error falls.
   CHECK(fine.plateau_pressure == Approx(0.30313).epsilon(0.02));
   CHECK(fine.plateau_velocity == Approx(0.92745).epsilon(0.02));
   CHECK(std::abs(fine.shock_position - 0.85043) < fine.h);
@@ -236,12 +242,14 @@ TEST_CASE("symmetric Al 6061-T6 plate impact at 1 km/s reproduces the Hugoniot",
   const auto r = run_plate_impact(1000.0);
   WARN("1 km/s: p = " << r.pressure / 1e9 << " GPa, Us = " << r.shock_speed << " m/s, energy error "
                       << r.energy_error << ", momentum error " << r.momentum_error);
-  // REFERENCE.md section 3: 8.03 GPa, Us = c0 + s up = 5940 m/s; 3 % (issue 3): the elastic
+  // Linear Hugoniot with Steinberg's (1996, UCRL-MA-106439) 6061-T6 constants rho0 2703 kg/m^3,
+  // c0 5240 m/s, s 1.40 at up = v/2: p = rho0 (c0 + s up) up = 8.03 GPa, Us = c0 + s up =
+  // 5940 m/s; 3 %: the elastic
   // precursor and the shear strength (Y0 = 0.29 GPa adds 2/3 Y to the normal stress, 2.4 %)
   // sit inside it.
   CHECK(r.pressure == Approx(8.03e9).epsilon(0.03));
   CHECK(r.shock_speed == Approx(5940.0).epsilon(0.03));
-  // Total energy: conserved to time-integration error (1 %, issue 3), momentum to round-off.
+  // Total energy: conserved to time-integration error (1 %), momentum to round-off.
   CHECK(std::abs(r.energy_error) < 0.01);
   CHECK(std::abs(r.momentum_error) < 1e-10);
 }
@@ -275,7 +283,8 @@ TEST_CASE("symmetric Al 6061-T6 plate impact at 5 km/s reproduces the Hugoniot",
 namespace {
 
 // Gray, Monaghan & Swift (2001): L 0.2 m, H 0.02 m clamped at x < 0, rho 1000, E 2 MPa,
-// nu 0.3975, first mode kL = 1.875: thin-plate period 0.254 s (REFERENCE.md section 3).
+// nu 0.3975, first mode kL = 1.875: thin-plate (Euler-Bernoulli, plane strain) theory
+// omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)) gives omega 24.73 rad/s, period 0.254 s.
 struct PlateOptions {
   int layers = 6;  // particles through the thickness
   bool force_correction = true;
@@ -441,8 +450,8 @@ TEST_CASE("elastic oscillating plate: period of the first bending mode",
 //   force_correction                         0.2972  0.2810  0.2746  0.2715
 //   + hourglass_stiffness 1                  0.2775  0.2722  0.2697
 //   + mirror clamp                           0.2693  0.2668  0.2657  0.2651
-// (converging slowly towards ~0.262 s: a clamp error of ~3 % is left, see the issue note)
-// Tolerance: the issue's 5 % on the thin-plate 0.254 s; the 12-layer run is 4.6 % long (4.2 %
+// (converging slowly towards ~0.262 s: a clamp error of ~3 % is left)
+// Tolerance: 5 % on the thin-plate 0.254 s; the 12-layer run is 4.6 % long (4.2 %
 // on the finite-element 0.2549 s). Without the hourglass control the run is 8.1 % long.
 TEST_CASE("elastic oscillating plate with hourglass control: one 12-layer run within 5 %",
           "[verification][oscillating_plate]") {
@@ -574,7 +583,7 @@ RingsResult run_rings(bool artificial_stress) {
 
 }  // namespace
 
-// Was hidden (issue 3: not finished in 400 s). With the sign of dh/dt fixed in the solver the
+// Once hidden (not finished in 400 s). With the sign of dh/dt fixed in the solver the
 // time step stays at 8.4e-8 s throughout (cfl h / 2 c_long), 8000 steps per run; about 20 s on
 // one core for both runs.
 TEST_CASE("colliding rubber rings bounce intact with artificial stress", "[verification][rings]") {
@@ -667,7 +676,7 @@ TEST_CASE("the force correction in axisymmetric and 3-D impacts: stable, momentu
     const double dp = (sim.momentum()(axis) - p0) / p0, de = (sim.energy().total() - e0) / e0;
     WARN(to_string(dim) << ": momentum error " << dp << ", energy error " << de);
     // Axial momentum: pair forces cancel and the mirror ghosts' forces are normal to the
-    // axis / symmetry planes, so round-off (1e-10). Energy: 1 % (issue 3), no dissipation other
+    // axis / symmetry planes, so round-off (1e-10). Energy: 1 %, no dissipation other
     // than the viscosity and plasticity, which stay in the internal energy.
     CHECK(std::abs(dp) < 1e-10);
     CHECK(std::abs(de) < 0.01);
@@ -681,7 +690,7 @@ TEST_CASE("axisymmetric and 3-D sphere-on-plate impacts agree", "[verification][
                                   << axi.residual_velocity
                                   << " m/s; 3-D (quarter): " << three.crater_depth * 1e3 << " mm, "
                                   << three.residual_velocity << " m/s");
-  // 5 % (issue 3) of the penetration depth and of the impact velocity: the two discretisations
+  // 5 % of the penetration depth and of the impact velocity: the two discretisations
   // differ in lattice (ring vs cubic) at 12 particles across the projectile.
   CHECK(axi.crater_depth == Approx(three.crater_depth).epsilon(0.05));
   CHECK(std::abs(axi.residual_velocity - three.residual_velocity) < 0.05 * 3000.0);
