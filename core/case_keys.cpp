@@ -1,5 +1,8 @@
 // The keys of a case file, declared once: the case reader (case_reader.cpp) reads each through
 // its declaration and docs/case-reference.md is generated from them (case_reference.cpp).
+#include <utility>
+#include <vector>
+
 #include "core/case.hpp"
 #include "core/parameters.hpp"
 
@@ -8,17 +11,23 @@ namespace {
 
 using Kind = QuantityKind;
 
-std::vector<KeyDeclaration> declare_case_keys() {
-  const Kind none = Kind::dimensionless;
+constexpr Kind none = Kind::dimensionless;
+
+// Sections.
+std::vector<KeyDeclaration> section_keys() {
   return {
-      // Sections.
       {"case", none, "table", "", "", "The run: name, dimension, resolution and end time."},
       {"projectile", none, "table", "", "", "The threat: material, shape, size, speed, angle."},
       {"layer", none, "array of tables", "", "",
        "The shield's layers, front to back; the last one is the rear wall."},
       {"solver", none, "table", "{}", "", "SPH solver settings (all optional)."},
       {"output", none, "table", "{}", "", "What a run writes and how often (all optional)."},
-      // [case]
+  };
+}
+
+// [case]
+std::vector<KeyDeclaration> case_section_keys() {
+  return {
       {"case.name", none, "string", "", "", "Case name, used in output metadata and reports."},
       {"case.dimension", none, "string", "axisymmetric", "planar|axisymmetric|3d",
        "2-D planar cross-section, 2-D axisymmetric (x = r >= 0, normal impact only) or 3-D."},
@@ -39,7 +48,12 @@ std::vector<KeyDeclaration> declare_case_keys() {
        "lattice is made, is larger: a guard against a spacing or size that would fill the memory "
        "(a 3-D solve takes about 6 kB per particle, so 10 million need some 60 GB). Raise it for "
        "a bigger run."},
-      // [projectile]
+  };
+}
+
+// [projectile]
+std::vector<KeyDeclaration> projectile_keys() {
+  return {
       {"projectile.material", none, "string", "", "",
        "Material name; materials/<name>.toml must exist."},
       {"projectile.shape", none, "string", "sphere", "sphere|cylinder|mesh",
@@ -61,7 +75,12 @@ std::vector<KeyDeclaration> declare_case_keys() {
       {"projectile.standoff", Kind::length, "quantity", "case.spacing", ">= 0",
        "Gap from the projectile's leading point to the first layer's front face "
        "(default: one particle spacing)."},
-      // [[layer]]
+  };
+}
+
+// [[layer]]
+std::vector<KeyDeclaration> layer_keys() {
+  return {
       {"layer[].name", none, "string", "", "",
        "Body name, unique; not \"projectile\". The last layer is the rear wall."},
       {"layer[].material", none, "string", "", "",
@@ -74,7 +93,12 @@ std::vector<KeyDeclaration> declare_case_keys() {
        "Lateral extent (the diameter in axisymmetric and 3-D runs)."},
       {"layer[].layup_angle", Kind::angle, "quantity", "0 deg", "[-90 deg, 90 deg]",
        "Composite fibre direction from the lateral axis, in the layer's plane."},
-      // [solver]
+  };
+}
+
+// [solver]
+std::vector<KeyDeclaration> solver_keys() {
+  return {
       {"solver.kernel", none, "string", "wendland_c2", "cubic_spline|wendland_c2", "SPH kernel."},
       {"solver.cfl", none, "number", "0.3", "(0, 1]", "Courant number of the time step."},
       {"solver.artificial_viscosity_alpha", none, "number", "1.0", ">= 0",
@@ -109,13 +133,27 @@ std::vector<KeyDeclaration> declare_case_keys() {
        "pair springs on non-affine motion, in units of the shear modulus; 0 = off. For elastic "
        "structures with moderate deformation (oscillating plate); planar or 3-D without symmetry "
        "planes."},
-      // [output]
+  };
+}
+
+// [output]
+std::vector<KeyDeclaration> output_keys() {
+  return {
       {"output.snapshot_every", Kind::time, "quantity", "1 us", "> 0",
        "Simulated time between snapshots."},
       {"output.vtk", none, "bool", "true", "", "Also write VTK (.vtu + .pvd) snapshots."},
       {"output.checkpoint_every", Kind::time, "quantity", "0 s", ">= 0",
        "Simulated time between checkpoints (0: at each snapshot)."},
   };
+}
+
+std::vector<KeyDeclaration> declare_case_keys() {
+  std::vector<KeyDeclaration> keys;
+  for (auto* part : {&section_keys, &case_section_keys, &projectile_keys, &layer_keys, &solver_keys,
+                     &output_keys}) {
+    for (auto& key : part()) keys.push_back(std::move(key));
+  }
+  return keys;
 }
 
 }  // namespace
