@@ -130,6 +130,63 @@ vtkSmartPointer<vtkActor> lines_actor(const std::vector<std::array<double, 6>>& 
   return actor;
 }
 
+/// The particles as point sprites coloured through the panel's lookup table, at least 2 pixels
+/// and one particle size across.
+void add_particles(vtkRenderer* renderer, const Panel& panel, vtkLookupTable* lut,
+                   double metres_per_px) {
+  if (panel.points.xyz.empty()) return;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(panel.points.xyz.size()));
+  vtkNew<vtkDoubleArray> values;
+  values->SetName("value");
+  values->SetNumberOfValues(static_cast<vtkIdType>(panel.points.values.size()));
+  vtkNew<vtkCellArray> verts;
+  for (std::size_t i = 0; i < panel.points.xyz.size(); ++i) {
+    const auto& p = panel.points.xyz[i];
+    points->SetPoint(static_cast<vtkIdType>(i), p[0], p[1], p[2]);
+    values->SetValue(static_cast<vtkIdType>(i), panel.points.values[i]);
+    const vtkIdType id = static_cast<vtkIdType>(i);
+    verts->InsertNextCell(1, &id);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+  poly->GetPointData()->SetScalars(values);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  mapper->SetLookupTable(lut);
+  mapper->UseLookupTableScalarRangeOn();
+  mapper->SetColorModeToMapScalars();
+  mapper->SetScalarModeToUsePointData();
+  mapper->ScalarVisibilityOn();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  const double size_px = std::max(2.0, std::ceil(1.05 * panel.particle_size_m / metres_per_px));
+  actor->GetProperty()->SetPointSize(static_cast<float>(size_px));
+  actor->GetProperty()->LightingOff();
+  renderer->AddActor(actor);
+}
+
+/// The scale bar, bottom left of the visible box (centre cx, cy; half sizes half_w, half_h).
+void add_scale_bar(vtkRenderer* renderer, double cx, double cy, double half_w, double half_h,
+                   double metres_per_px) {
+  const double bar = scale_bar_length(2 * half_w);
+  const double bx = cx - half_w + 24 * metres_per_px, by = cy - half_h + 22 * metres_per_px;
+  renderer->AddActor(
+      lines_actor({{bx, by, 0, bx + bar, by, 0},
+                   {bx, by - 5 * metres_per_px, 0, bx, by + 5 * metres_per_px, 0},
+                   {bx + bar, by - 5 * metres_per_px, 0, bx + bar, by + 5 * metres_per_px, 0}},
+                  0.02, {0, 0, 0}, 2.5));
+  vtkNew<vtkTextActor> bar_label;
+  bar_label->SetInput(bar >= 1e-3 ? fmt::format("{:g} mm", bar * 1e3).c_str()
+                                  : fmt::format("{:g} µm", bar * 1e6).c_str());
+  style_text(bar_label->GetTextProperty(), 16, false);
+  bar_label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+  bar_label->SetPosition(bx, by + 8 * metres_per_px);
+  renderer->AddActor2D(bar_label);
+}
+
 void add_panel(vtkRenderWindow* window, const PanelFigure& figure, const Panel& panel,
                const std::vector<vtkSmartPointer<vtkLookupTable>>& tables) {
   // The panel's place in the window: the panel area is the window less the title and the strip.
@@ -154,39 +211,7 @@ void add_panel(vtkRenderWindow* window, const PanelFigure& figure, const Panel& 
   const double half_w = half_h * px_w / std::max(px_h, 1.0);
 
   const auto& lut = tables.at(panel.scale);
-  if (!panel.points.xyz.empty()) {
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToDouble();
-    points->SetNumberOfPoints(static_cast<vtkIdType>(panel.points.xyz.size()));
-    vtkNew<vtkDoubleArray> values;
-    values->SetName("value");
-    values->SetNumberOfValues(static_cast<vtkIdType>(panel.points.values.size()));
-    vtkNew<vtkCellArray> verts;
-    for (std::size_t i = 0; i < panel.points.xyz.size(); ++i) {
-      const auto& p = panel.points.xyz[i];
-      points->SetPoint(static_cast<vtkIdType>(i), p[0], p[1], p[2]);
-      values->SetValue(static_cast<vtkIdType>(i), panel.points.values[i]);
-      const vtkIdType id = static_cast<vtkIdType>(i);
-      verts->InsertNextCell(1, &id);
-    }
-    vtkNew<vtkPolyData> poly;
-    poly->SetPoints(points);
-    poly->SetVerts(verts);
-    poly->GetPointData()->SetScalars(values);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(poly);
-    mapper->SetLookupTable(lut);
-    mapper->UseLookupTableScalarRangeOn();
-    mapper->SetColorModeToMapScalars();
-    mapper->SetScalarModeToUsePointData();
-    mapper->ScalarVisibilityOn();
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(mapper);
-    const double size_px = std::max(2.0, std::ceil(1.05 * panel.particle_size_m / metres_per_px));
-    actor->GetProperty()->SetPointSize(static_cast<float>(size_px));
-    actor->GetProperty()->LightingOff();
-    renderer->AddActor(actor);
-  }
+  add_particles(renderer, panel, lut, metres_per_px);
 
   // Layer outlines, above the particles.
   std::vector<std::array<double, 6>> segments;
@@ -198,21 +223,7 @@ void add_panel(vtkRenderWindow* window, const PanelFigure& figure, const Panel& 
   }
   if (!segments.empty()) renderer->AddActor(lines_actor(segments, 0.01, {0.35, 0.35, 0.35}, 1.2));
 
-  // Scale bar, bottom left.
-  const double bar = scale_bar_length(2 * half_w);
-  const double bx = cx - half_w + 24 * metres_per_px, by = cy - half_h + 22 * metres_per_px;
-  renderer->AddActor(
-      lines_actor({{bx, by, 0, bx + bar, by, 0},
-                   {bx, by - 5 * metres_per_px, 0, bx, by + 5 * metres_per_px, 0},
-                   {bx + bar, by - 5 * metres_per_px, 0, bx + bar, by + 5 * metres_per_px, 0}},
-                  0.02, {0, 0, 0}, 2.5));
-  vtkNew<vtkTextActor> bar_label;
-  bar_label->SetInput(bar >= 1e-3 ? fmt::format("{:g} mm", bar * 1e3).c_str()
-                                  : fmt::format("{:g} µm", bar * 1e6).c_str());
-  style_text(bar_label->GetTextProperty(), 16, false);
-  bar_label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
-  bar_label->SetPosition(bx, by + 8 * metres_per_px);
-  renderer->AddActor2D(bar_label);
+  add_scale_bar(renderer, cx, cy, half_w, half_h, metres_per_px);
 
   vtkNew<vtkTextActor> title;
   title->SetInput(panel.title.c_str());

@@ -49,122 +49,120 @@ Figure figure_files(const fs::path& directory, const std::string& id, const std:
   return f;
 }
 
-}  // namespace
-
-Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& directory,
-                            const std::string& id, const std::string& caption) {
+/// The plot commands of a figure and the data range they cover.
+struct PlotItems {
+  const fs::path& directory;
+  const std::string& id;
   std::vector<std::string> items;
   double v_min = 1e300, v_max = -1e300, d_max = 0;
-  auto extend = [&](double v) {
+
+  void extend(double v) {
     v_min = std::min(v_min, v);
     v_max = std::max(v_max, v);
-  };
-  const bool several = plot.series.size() > 1;
-  for (std::size_t k = 0; k < plot.series.size(); ++k) {
-    const auto& series = plot.series[k];
-    const std::string colour = series_colours[k % std::size(series_colours)];
-    const std::string angle = several ? fmt::format(", {:g}°", series.angle_deg) : std::string();
-    std::vector<std::vector<double>> bracketed, above, below;
-    for (const auto& p : series.points) {
-      extend(p.velocity_m_s * 1e-3);  // every point of the study, with a result or not
-      if (p.critical_diameter_m) {
-        const double d = *p.critical_diameter_m * 1e3;
-        bracketed.push_back({p.velocity_m_s * 1e-3, d,
-                             p.lower_m.value_or(*p.critical_diameter_m) * 1e3,
-                             p.upper_m.value_or(*p.critical_diameter_m) * 1e3});
-        d_max = std::max(d_max, bracketed.back()[3]);
-      } else if (p.lower_m || p.upper_m) {
-        auto& list = p.lower_m ? above : below;
-        list.push_back({p.velocity_m_s * 1e-3, (p.lower_m ? *p.lower_m : *p.upper_m) * 1e3});
-        d_max = std::max(d_max, list.back()[1]);
-      }
-    }
-    if (!series.ble.empty()) {
-      std::vector<std::vector<double>> ble;
-      for (const auto& [v, d] : series.ble) ble.push_back({v * 1e-3, d * 1e3});
-      const std::string file = fmt::format("{}_ble_{}.dat", id, k);
-      write_data_file(directory / file, ble);
-      items.push_back(fmt::format(
-          "\"{}\" using 1:2 with {} lw 2.5 dt (10,6) lc rgb \"#d62728\" title {}", file,
-          series.ble_dense ? "lines" : "linespoints pt 4 ps 1.3",
-          gnuplot_string(plot.ble_label + angle + (series.ble_dense ? "" : " (study points)"))));
-      if (!series.ble_dense) {
-        for (const auto& [v, d] : series.ble) extend(v * 1e-3);
-      }
-    }
-    if (!bracketed.empty()) {
-      const std::string file = fmt::format("{}_curve_{}.dat", id, k);
-      write_data_file(directory / file, bracketed);
-      items.push_back(fmt::format(
-          "\"{}\" using 1:2:3:4 with yerrorlines lw 2.5 pt 7 ps 1.6 lc rgb \"{}\" title {}", file,
-          colour, gnuplot_string("sphield critical diameter (bisection bracket)" + angle)));
-    }
-    // A point with one bound only: the critical diameter lies above the largest diameter that
-    // held (no failure found yet) or below the smallest that failed.
-    auto bound_items = [&](const std::vector<std::vector<double>>& rows, const char* stem,
-                           int point_type, const std::string& title) {
-      if (rows.empty()) return;
-      const std::string file = fmt::format("{}_{}_{}.dat", id, stem, k);
-      write_data_file(directory / file, rows);
-      items.push_back(
-          fmt::format("\"{}\" using 1:2 with points pt {} ps 2.0 lc rgb \"{}\" title {}", file,
-                      point_type, colour, gnuplot_string(title + angle)));
-    };
-    bound_items(above, "above", 9, "critical diameter above (largest held, no failure yet)");
-    bound_items(below, "below", 11, "critical diameter below (smallest failed, no hold yet)");
   }
-  auto markers = [&](const std::vector<ShotMarker>& list, bool perforated, const std::string& stem,
-                     const std::string& style, const std::string& title) {
-    std::vector<std::vector<double>> rows;
-    for (const auto& m : list) {
-      if (m.perforated == perforated) rows.push_back({m.velocity_m_s * 1e-3, m.diameter_m * 1e3});
-    }
-    if (rows.empty()) return;
-    for (const auto& r : rows) {
-      extend(r[0]);
-      d_max = std::max(d_max, r[1]);
-    }
+  /// Writes `rows` to <id>_<stem>.dat and plots them with `how` (after `using ...`).
+  void add(const std::string& stem, const std::vector<std::vector<double>>& rows,
+           const std::string& how) {
     const std::string file = fmt::format("{}_{}.dat", id, stem);
     write_data_file(directory / file, rows);
-    items.push_back(fmt::format("\"{}\" using 1:2 with points {} title {}", file, style,
-                                gnuplot_string(title)));
-  };
-  markers(plot.runs, true, "runs_perforated", "pt 2 ps 1.2 lw 1.5 lc rgb \"#555555\"",
-          "runs: rear wall failed");
-  markers(plot.runs, false, "runs_held", "pt 6 ps 1.2 lw 1.5 lc rgb \"#555555\"",
-          "runs: rear wall held");
-  if (!plot.failed_runs.empty()) {
-    std::vector<std::vector<double>> rows;
-    for (const auto& [v, d] : plot.failed_runs) {
-      rows.push_back({v * 1e-3, d * 1e3});
-      extend(v * 1e-3);
-      d_max = std::max(d_max, d * 1e3);
-    }
-    const std::string file = fmt::format("{}_runs_failed.dat", id);
-    write_data_file(directory / file, rows);
-    items.push_back(
-        fmt::format("\"{}\" using 1:2 with points pt 3 ps 1.6 lw 1.5 lc rgb \"#e08080\" title "
-                    "\"runs without a verdict (run failed or inconclusive)\"",
-                    file));
+    items.push_back(fmt::format("\"{}\" using {}", file, how));
   }
-  markers(plot.shots, true, "shots_perforated", "pt 13 ps 2.2 lc rgb \"#000000\"",
-          "tests: perforated");
-  markers(plot.shots, false, "shots_held", "pt 12 ps 2.2 lw 1.5 lc rgb \"#000000\"",
-          "tests: not perforated");
-  if (items.empty())
-    throw std::runtime_error("nothing to draw: no curve point, BLE point, run or shot");
+};
 
+/// Series k of the curve: its BLE, its bracketed points with error bars, and its points with
+/// one bound only (the critical diameter lies above the largest diameter that held, no failure
+/// found yet, or below the smallest that failed).
+void curve_series_items(const BallisticLimitPlot& plot, std::size_t k, PlotItems& out) {
+  const auto& series = plot.series[k];
+  const std::string colour = series_colours[k % std::size(series_colours)];
+  const std::string angle =
+      plot.series.size() > 1 ? fmt::format(", {:g}°", series.angle_deg) : std::string();
+  std::vector<std::vector<double>> bracketed, above, below;
+  for (const auto& p : series.points) {
+    out.extend(p.velocity_m_s * 1e-3);  // every point of the study, with a result or not
+    if (p.critical_diameter_m) {
+      const double d = *p.critical_diameter_m * 1e3;
+      bracketed.push_back({p.velocity_m_s * 1e-3, d,
+                           p.lower_m.value_or(*p.critical_diameter_m) * 1e3,
+                           p.upper_m.value_or(*p.critical_diameter_m) * 1e3});
+      out.d_max = std::max(out.d_max, bracketed.back()[3]);
+    } else if (p.lower_m || p.upper_m) {
+      auto& list = p.lower_m ? above : below;
+      list.push_back({p.velocity_m_s * 1e-3, (p.lower_m ? *p.lower_m : *p.upper_m) * 1e3});
+      out.d_max = std::max(out.d_max, list.back()[1]);
+    }
+  }
+  if (!series.ble.empty()) {
+    std::vector<std::vector<double>> ble;
+    for (const auto& [v, d] : series.ble) ble.push_back({v * 1e-3, d * 1e3});
+    out.add(fmt::format("ble_{}", k), ble,
+            fmt::format("1:2 with {} lw 2.5 dt (10,6) lc rgb \"#d62728\" title {}",
+                        series.ble_dense ? "lines" : "linespoints pt 4 ps 1.3",
+                        gnuplot_string(plot.ble_label + angle +
+                                       (series.ble_dense ? "" : " (study points)"))));
+    if (!series.ble_dense) {
+      for (const auto& [v, d] : series.ble) out.extend(v * 1e-3);
+    }
+  }
+  if (!bracketed.empty()) {
+    out.add(
+        fmt::format("curve_{}", k), bracketed,
+        fmt::format("1:2:3:4 with yerrorlines lw 2.5 pt 7 ps 1.6 lc rgb \"{}\" title {}", colour,
+                    gnuplot_string("sphield critical diameter (bisection bracket)" + angle)));
+  }
+  auto bound_items = [&](const std::vector<std::vector<double>>& rows, const char* stem,
+                         int point_type, const std::string& title) {
+    if (rows.empty()) return;
+    out.add(fmt::format("{}_{}", stem, k), rows,
+            fmt::format("1:2 with points pt {} ps 2.0 lc rgb \"{}\" title {}", point_type, colour,
+                        gnuplot_string(title + angle)));
+  };
+  bound_items(above, "above", 9, "critical diameter above (largest held, no failure yet)");
+  bound_items(below, "below", 11, "critical diameter below (smallest failed, no hold yet)");
+}
+
+/// The runs or shots of one verdict as markers.
+void marker_items(const std::vector<ShotMarker>& list, bool perforated, const std::string& stem,
+                  const std::string& style, const std::string& title, PlotItems& out) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& m : list) {
+    if (m.perforated == perforated) rows.push_back({m.velocity_m_s * 1e-3, m.diameter_m * 1e3});
+  }
+  if (rows.empty()) return;
+  for (const auto& r : rows) {
+    out.extend(r[0]);
+    out.d_max = std::max(out.d_max, r[1]);
+  }
+  out.add(stem, rows, fmt::format("1:2 with points {} title {}", style, gnuplot_string(title)));
+}
+
+/// The runs without a verdict, as stars.
+void failed_run_items(const BallisticLimitPlot& plot, PlotItems& out) {
+  if (plot.failed_runs.empty()) return;
+  std::vector<std::vector<double>> rows;
+  for (const auto& [v, d] : plot.failed_runs) {
+    rows.push_back({v * 1e-3, d * 1e3});
+    out.extend(v * 1e-3);
+    out.d_max = std::max(out.d_max, d * 1e3);
+  }
+  out.add("runs_failed", rows,
+          "1:2 with points pt 3 ps 1.6 lw 1.5 lc rgb \"#e08080\" title "
+          "\"runs without a verdict (run failed or inconclusive)\"");
+}
+
+/// Title, axes, grid, legend and ranges of the ballistic-limit figure. The legend sits in the
+/// top left corner, over headroom kept free of data: the y range is 1.6x the largest diameter
+/// shown (the BLE's largest within the velocity range included).
+std::string ballistic_limit_setup(const BallisticLimitPlot& plot, PlotItems& items) {
   std::string setup;
   setup += "set title " + gnuplot_string(plot.title) + "\n";
   setup += "set xlabel \"projectile velocity (km/s)\"\n";
   setup += "set ylabel \"projectile diameter (mm)\"\n";
-  // The legend sits in the top left corner, over headroom kept free of data: the y range is 1.6x
-  // the largest diameter shown (the BLE's largest within the velocity range included).
-  const double span = std::max(v_max - v_min, 1.0);
-  const double x0 = std::max(0.0, v_min - 0.08 * span), x1 = v_max + 0.08 * span;
+  const double span = std::max(items.v_max - items.v_min, 1.0);
+  const double x0 = std::max(0.0, items.v_min - 0.08 * span), x1 = items.v_max + 0.08 * span;
   for (const auto& series : plot.series) {
     for (const auto& [v, d] : series.ble) {
-      if (v * 1e-3 >= x0 && v * 1e-3 <= x1) d_max = std::max(d_max, d * 1e3);
+      if (v * 1e-3 >= x0 && v * 1e-3 <= x1) items.d_max = std::max(items.d_max, d * 1e3);
     }
   }
   setup += "set grid lc rgb \"#d0d0d0\"\nset key top left opaque box samplen 3 spacing 1.1\n";
@@ -180,9 +178,33 @@ Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& dire
         "font \",20\" tc rgb \"#a0a0a0\"\n";
   }
   setup += fmt::format("set xrange [{:g}:{:g}]\nset yrange [0:{:g}]\n", x0, x1,
-                       d_max > 0 ? 1.6 * d_max : 1.0);
+                       items.d_max > 0 ? 1.6 * items.d_max : 1.0);
+  return setup;
+}
+
+}  // namespace
+
+Figure plot_ballistic_limit(const BallisticLimitPlot& plot, const fs::path& directory,
+                            const std::string& id, const std::string& caption) {
+  PlotItems items{directory, id, {}};
+  for (std::size_t k = 0; k < plot.series.size(); ++k) curve_series_items(plot, k, items);
+  marker_items(plot.runs, true, "runs_perforated", "pt 2 ps 1.2 lw 1.5 lc rgb \"#555555\"",
+               "runs: rear wall failed", items);
+  marker_items(plot.runs, false, "runs_held", "pt 6 ps 1.2 lw 1.5 lc rgb \"#555555\"",
+               "runs: rear wall held", items);
+  failed_run_items(plot, items);
+  marker_items(plot.shots, true, "shots_perforated", "pt 13 ps 2.2 lc rgb \"#000000\"",
+               "tests: perforated", items);
+  marker_items(plot.shots, false, "shots_held", "pt 12 ps 2.2 lw 1.5 lc rgb \"#000000\"",
+               "tests: not perforated", items);
+  if (items.items.empty()) {
+    throw std::runtime_error("nothing to draw: no curve point, BLE point, run or shot");
+  }
+  const std::string setup = ballistic_limit_setup(plot, items);
   std::string command = "plot ";
-  for (std::size_t i = 0; i < items.size(); ++i) command += (i ? ", \\\n     " : "") + items[i];
+  for (std::size_t i = 0; i < items.items.size(); ++i) {
+    command += (i ? ", \\\n     " : "") + items.items[i];
+  }
   command += "\n";
   run_gnuplot(directory, id, two_outputs(id, ballistic_limit_size, setup, command));
   return figure_files(directory, id, caption, ballistic_limit_size);
