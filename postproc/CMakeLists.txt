@@ -1,4 +1,4 @@
-# sphield::postproc — fragments, debris cloud and the rear-wall verdict from snapshots (issue 6),
+# sphield::postproc — fragments, debris cloud and the rear-wall verdict from snapshots,
 # and the sphield-post binary. Pure analysis functions (ParticleSet in, structs out) are kept
 # apart from the run-directory I/O (run_directory.cpp) so that tests build sets in code.
 add_library(sphield_postproc

@@ -1,6 +1,6 @@
 # sphield::studies — ballistic limit equations, ballistic-limit search, study files, the study
 # driver with local worker processes or MPI ranks, the test-shot overlay, and sphield-study.
-# See DESIGN.md and issue 7.
+# See README.md here and docs/architecture.md.
 find_package(Threads REQUIRED)
 add_library(sphield_studies
   ble.cpp

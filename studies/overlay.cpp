@@ -64,7 +64,8 @@ std::vector<TestShot> read_test_shots(const fs::path& csv, std::vector<SkippedSh
   for (const auto& c : columns) {
     const auto it = index.find(c.name);
     if (it == index.end())
-      fail(1, c.name, "", "missing column (schema of shared/data/stuffed_whipple_tests.csv)");
+      fail(1, c.name, "",
+           "missing column (the pyBLOSSUM test database schema: docs/study-reference.md)");
     const std::string unit = it->second < units.size() ? units[it->second] : "";
     if (std::string(c.unit) != "-" && unit != c.unit) {
       fail(2, c.name, unit, fmt::format("the units row must give '{}' for this column", c.unit));
@@ -147,6 +148,122 @@ bool shield_is_close(const TestShot& shot, const ShieldSummary& sh, const Overla
          o.areal_density_tolerance;
 }
 
+namespace {
+
+/// The closest run (in diameter) at the shot's velocity, angle and diameter within the
+/// tolerances, a failed run never; nullptr when there is none.
+const CaseResult* matching_run(const TestShot& shot, const std::vector<CaseResult>& runs,
+                               const OverlaySettings& o) {
+  const CaseResult* best = nullptr;
+  for (const auto& r : runs) {
+    if (r.verdict == Verdict::failed) continue;
+    if (relative_difference(r.velocity_m_s, shot.velocity_m_s) > o.velocity_tolerance) continue;
+    if (std::abs(r.angle_rad - shot.angle_rad) > o.angle_tolerance_rad) continue;
+    if (relative_difference(r.diameter_m, shot.diameter_m) > o.diameter_tolerance) continue;
+    if (best == nullptr ||
+        std::abs(r.diameter_m - shot.diameter_m) < std::abs(best->diameter_m - shot.diameter_m))
+      best = &r;
+  }
+  return best;
+}
+
+/// The simulated critical diameter at the shot's angle and velocity: the curve interpolated in
+/// velocity, else its point at the shot's velocity within the tolerance; `how` says which.
+std::optional<double> curve_diameter(const TestShot& shot, const std::vector<CurvePoint>& curve,
+                                     const OverlaySettings& o, std::string& how) {
+  std::vector<CurvePoint> same_angle;
+  for (const auto& p : curve) {
+    if (p.critical_diameter_m && std::abs(p.angle_rad - shot.angle_rad) <= o.angle_tolerance_rad)
+      same_angle.push_back(p);
+  }
+  std::sort(same_angle.begin(), same_angle.end(), [](const CurvePoint& a, const CurvePoint& b) {
+    return a.velocity_m_s < b.velocity_m_s;
+  });
+  std::optional<double> dc;
+  for (std::size_t i = 0; i + 1 < same_angle.size(); ++i) {
+    const auto& a = same_angle[i];
+    const auto& b = same_angle[i + 1];
+    if (shot.velocity_m_s >= a.velocity_m_s && shot.velocity_m_s <= b.velocity_m_s) {
+      const double f = (shot.velocity_m_s - a.velocity_m_s) / (b.velocity_m_s - a.velocity_m_s);
+      dc = *a.critical_diameter_m + f * (*b.critical_diameter_m - *a.critical_diameter_m);
+      how = "curve interpolation";
+    }
+  }
+  if (!dc) {
+    for (const auto& p : same_angle) {
+      if (relative_difference(p.velocity_m_s, shot.velocity_m_s) <= o.velocity_tolerance) {
+        dc = p.critical_diameter_m;
+        how = "nearest curve point";
+      }
+    }
+  }
+  return dc;
+}
+
+/// The simulated verdict of a shot into e["simulated"]: from a run at the same conditions, else
+/// from the curve; empty (null) when neither gives one.
+std::optional<bool> simulated_verdict_of(const TestShot& shot, const std::vector<CaseResult>& runs,
+                                         const std::vector<CurvePoint>& curve,
+                                         const OverlaySettings& o, nlohmann::json& e) {
+  if (const CaseResult* best = matching_run(shot, runs, o)) {
+    const bool perforated = best->verdict == Verdict::perforated;
+    e["simulated"] = {{"from", "run"},
+                      {"id", best->id},
+                      {"perforated", perforated},
+                      {"failure_mode", best->failure_mode}};
+    return perforated;
+  }
+  std::string how;
+  const std::optional<double> dc = curve_diameter(shot, curve, o, how);
+  if (!dc) {
+    e["simulated"] = nullptr;
+    return std::nullopt;
+  }
+  const bool perforated = shot.diameter_m >= *dc;
+  e["simulated"] = {{"from", how}, {"critical_diameter_m", *dc}, {"perforated", perforated}};
+  return perforated;
+}
+
+/// A close shot's entry: the shot, the BLE for its own projectile density, the simulated
+/// verdict and whether they agree.
+nlohmann::json shot_entry(const StudyDefinition& study, const TestShot& shot,
+                          const std::vector<CaseResult>& runs, const std::vector<CurvePoint>& curve,
+                          bool& compared, bool& agrees) {
+  const OverlaySettings& o = *study.overlay;
+  nlohmann::json e = {{"line", shot.line},
+                      {"source", shot.source},
+                      {"shot_id", shot.shot_id},
+                      {"projectile_material", shot.projectile_material},
+                      {"projectile_density_kg_m3", shot.projectile_density_kg_m3},
+                      {"diameter_m", shot.diameter_m},
+                      {"velocity_m_s", shot.velocity_m_s},
+                      {"angle_deg", shot.angle_rad / deg},
+                      {"test_perforated", shot.perforated}};
+  const bool same_projectile =
+      relative_difference(shot.projectile_density_kg_m3, study.projectile_density_kg_m3) <=
+      o.density_tolerance;
+  e["same_projectile_density"] = same_projectile;
+  // The BLE for the shot's own projectile density (the shot's d_c, not the study's).
+  e["ble_diameter_m"] = nullptr;
+  if (study.has_ble) {
+    try {
+      const double dc = critical_diameter(study.ble, shot.projectile_density_kg_m3,
+                                          shot.velocity_m_s, shot.angle_rad);
+      e["ble_diameter_m"] = dc;
+      e["ble_perforated"] = shot.diameter_m >= dc;
+    } catch (const std::invalid_argument&) {
+      // outside the equation's domain (e.g. 90 deg): no BLE verdict
+    }
+  }
+  const std::optional<bool> simulated = simulated_verdict_of(shot, runs, curve, o, e);
+  compared = simulated && same_projectile;
+  agrees = compared && *simulated == shot.perforated;
+  if (compared) e["agrees"] = agrees;
+  return e;
+}
+
+}  // namespace
+
 nlohmann::json overlay_json(const StudyDefinition& study, const std::vector<TestShot>& shots,
                             const std::vector<SkippedShot>& skipped,
                             const std::vector<CaseResult>& runs,
@@ -174,92 +291,10 @@ nlohmann::json overlay_json(const StudyDefinition& study, const std::vector<Test
   int compared = 0, agree = 0;
   for (const auto& shot : shots) {
     if (!shield_is_close(shot, study.shield, o)) continue;
-    nlohmann::json e = {{"line", shot.line},
-                        {"source", shot.source},
-                        {"shot_id", shot.shot_id},
-                        {"projectile_material", shot.projectile_material},
-                        {"projectile_density_kg_m3", shot.projectile_density_kg_m3},
-                        {"diameter_m", shot.diameter_m},
-                        {"velocity_m_s", shot.velocity_m_s},
-                        {"angle_deg", shot.angle_rad / deg},
-                        {"test_perforated", shot.perforated}};
-    const bool same_projectile =
-        relative_difference(shot.projectile_density_kg_m3, study.projectile_density_kg_m3) <=
-        o.density_tolerance;
-    e["same_projectile_density"] = same_projectile;
-    // The BLE for the shot's own projectile density (the shot's d_c, not the study's).
-    e["ble_diameter_m"] = nullptr;
-    if (study.has_ble) {
-      try {
-        const double dc = critical_diameter(study.ble, shot.projectile_density_kg_m3,
-                                            shot.velocity_m_s, shot.angle_rad);
-        e["ble_diameter_m"] = dc;
-        e["ble_perforated"] = shot.diameter_m >= dc;
-      } catch (const std::invalid_argument&) {
-        // outside the equation's domain (e.g. 90 deg): no BLE verdict
-      }
-    }
-    // A run at the same conditions?
-    const CaseResult* best = nullptr;
-    for (const auto& r : runs) {
-      if (r.verdict == Verdict::failed) continue;
-      if (relative_difference(r.velocity_m_s, shot.velocity_m_s) > o.velocity_tolerance) continue;
-      if (std::abs(r.angle_rad - shot.angle_rad) > o.angle_tolerance_rad) continue;
-      if (relative_difference(r.diameter_m, shot.diameter_m) > o.diameter_tolerance) continue;
-      if (best == nullptr ||
-          std::abs(r.diameter_m - shot.diameter_m) < std::abs(best->diameter_m - shot.diameter_m))
-        best = &r;
-    }
-    std::optional<bool> simulated;
-    if (best != nullptr) {
-      simulated = best->verdict == Verdict::perforated;
-      e["simulated"] = {{"from", "run"},
-                        {"id", best->id},
-                        {"perforated", *simulated},
-                        {"failure_mode", best->failure_mode}};
-    } else {
-      // The curve at the shot's angle, interpolated in velocity.
-      std::vector<CurvePoint> same_angle;
-      for (const auto& p : curve) {
-        if (p.critical_diameter_m &&
-            std::abs(p.angle_rad - shot.angle_rad) <= o.angle_tolerance_rad)
-          same_angle.push_back(p);
-      }
-      std::sort(same_angle.begin(), same_angle.end(), [](const CurvePoint& a, const CurvePoint& b) {
-        return a.velocity_m_s < b.velocity_m_s;
-      });
-      std::optional<double> dc;
-      std::string how;
-      for (std::size_t i = 0; i + 1 < same_angle.size(); ++i) {
-        const auto& a = same_angle[i];
-        const auto& b = same_angle[i + 1];
-        if (shot.velocity_m_s >= a.velocity_m_s && shot.velocity_m_s <= b.velocity_m_s) {
-          const double f = (shot.velocity_m_s - a.velocity_m_s) / (b.velocity_m_s - a.velocity_m_s);
-          dc = *a.critical_diameter_m + f * (*b.critical_diameter_m - *a.critical_diameter_m);
-          how = "curve interpolation";
-        }
-      }
-      if (!dc) {
-        for (const auto& p : same_angle) {
-          if (relative_difference(p.velocity_m_s, shot.velocity_m_s) <= o.velocity_tolerance) {
-            dc = p.critical_diameter_m;
-            how = "nearest curve point";
-          }
-        }
-      }
-      if (dc) {
-        simulated = shot.diameter_m >= *dc;
-        e["simulated"] = {{"from", how}, {"critical_diameter_m", *dc}, {"perforated", *simulated}};
-      } else {
-        e["simulated"] = nullptr;
-      }
-    }
-    if (simulated && same_projectile) {
-      ++compared;
-      if (*simulated == shot.perforated) ++agree;
-      e["agrees"] = *simulated == shot.perforated;
-    }
-    listed.push_back(e);
+    bool shot_compared = false, shot_agrees = false;
+    listed.push_back(shot_entry(study, shot, runs, curve, shot_compared, shot_agrees));
+    compared += shot_compared ? 1 : 0;
+    agree += shot_agrees ? 1 : 0;
   }
   out["close_shots"] = listed.size();
   out["compared"] = compared;

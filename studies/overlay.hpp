@@ -1,8 +1,8 @@
 #pragma once
-// Test shots beside a study: read a CSV in the schema of shared/data/stuffed_whipple_tests.csv
-// (pyBLOSSUM database: header row, then a units row, then one shot per row), keep the shots
-// fired at a shield close to the study's, and put each beside the study's verdict for the same
-// conditions.
+// Test shots beside a study: read a CSV in the schema of the pyBLOSSUM hypervelocity test
+// database (S. Ryan; a header row, then a units row, then one shot per row; the columns are
+// listed in overlay.cpp and docs/study-reference.md), keep the shots fired at a shield close to
+// the study's, and put each beside the study's verdict for the same conditions.
 //
 // Close (each a relative tolerance of OverlaySettings, defaults in study_file.hpp):
 //   bumper thickness and rear-wall thickness within thickness_tolerance,

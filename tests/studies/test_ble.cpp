@@ -1,7 +1,7 @@
 // Ballistic limit equations against worked numbers computed from the published equations
 // (Christiansen 1993 eqs 9-12 and NASA/TM-2009-214785 eqs 4-23 to 4-26, 4-48 to 4-51; the
 // stuffed-Whipple values match pyBLOSSUM's reference sheet, S. Ryan, MIT licence).
-// Tolerance 1e-3 relative (issue 7): the reference values are printed with four to six digits,
+// Tolerance 1e-3 relative: the reference values are printed with four to six digits,
 // so their own rounding is <= 2e-4 relative.
 #include <array>
 #include <catch2/catch.hpp>

@@ -158,7 +158,7 @@ TEST_CASE("the filters: velocity, incidence, standoff, series, near the BLE limi
   f = {};
   f.max_shots = 1;
   CHECK(ids(f) == std::vector<std::string>{"SeriesA_1"});
-  // Near-limit: the BLE gives d_c = 2.625 mm at 3 km/s for this shield (REFERENCE.md): 2.0 mm
+  // Near-limit: the BLE gives d_c = 2.625 mm at 3 km/s for this shield (Christiansen 1993): 2.0 mm
   // is 0.76 d_c, 3.5 mm is 1.33 d_c; only the first is within 25 %, both within 35 %.
   CHECK(st::shot_ble_diameter(shots[0]) == Approx(2.625e-3).epsilon(2e-3));
   f = {};
@@ -241,7 +241,7 @@ TEST_CASE(
   CHECK(j["simulation"]["right"] == 2);
   CHECK(j["simulation"]["share_right"].get<double>() == Approx(2.0 / 3));
   // The BLE on the same shots: A1 (0.76 d_c) NP right, A2 (1.33 d_c) P right; B3 (6.5 km/s,
-  // 5 mm; d_c is linear in V between REFERENCE.md's 4.535 and 6.442 mm at 5 and 7 km/s, so
+  // 5 mm; d_c is linear in V between the BLE's 4.535 and 6.442 mm at 5 and 7 km/s, so
   // ~6.0 mm): NP, right.
   CHECK(j["ble"]["confusion"]["right"] == 3);
   CHECK(j["ble"]["confusion"]["false_positive"] == 0);
