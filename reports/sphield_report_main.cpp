@@ -31,6 +31,60 @@ namespace {
 namespace fs = std::filesystem;
 namespace rep = sphield::reports;
 
+// The report's input folder (a case folder's run/ inside it), after the checks of the inputs and
+// the output: bad input is an InputError.
+fs::path checked_input(fs::path input, const fs::path& output, const rep::ReportOptions& options) {
+  std::error_code ec;
+  if (!fs::is_directory(input, ec))
+    throw sphield::core::InputError(input.string() + ": no such directory");
+  // A case folder (sphield-run's RUN/, a study's cases/<id>/) reports the run inside it, run/.
+  if (!rep::is_study_directory(input) && !rep::is_run_directory(input) &&
+      rep::is_run_directory(input / "run")) {
+    input /= "run";
+  }
+  if (!rep::is_study_directory(input) && !rep::is_run_directory(input) &&
+      !rep::is_validation_directory(input)) {
+    throw sphield::core::InputError(
+        input.string() +
+        ": neither a study directory (study.json, curve.csv, cases/), a run "
+        "directory (summary.json, post.json, snapshots/) nor a validation directory "
+        "(validation.json, shots/)");
+  }
+  if (output.extension() != ".html" && output.extension() != ".htm") {
+    throw sphield::core::InputError("output '" + output.string() + "' must end in .html");
+  }
+  if (const auto parent = output.parent_path(); !parent.empty() && !fs::is_directory(parent, ec)) {
+    throw sphield::core::InputError("output folder '" + parent.string() + "' does not exist");
+  }
+  if (!options.materials_dir.empty() && !fs::is_directory(options.materials_dir, ec)) {
+    throw sphield::core::InputError("--materials '" + options.materials_dir.string() +
+                                    "': no such directory");
+  }
+
+  return input;
+}
+
+// The notices of the report on stderr: problems with the inputs as warnings (also with -q).
+void print_notices(const rep::ReportResult& result, bool quiet) {
+  const auto one_line = [](std::string text) {
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    return text;
+  };
+  for (const auto& n : result.notices) {
+    const bool problem = std::find(result.input_problems.begin(), result.input_problems.end(), n) !=
+                         result.input_problems.end();
+    if (problem) {
+      fmt::print(stderr, "warning: {}\n", one_line(n));
+    } else if (!quiet) {
+      fmt::print(stderr, "note: {}\n", one_line(n));
+    }
+  }
+  if (!quiet) {
+    fmt::print(stderr, "wrote {} and {} with {} figures in {}\n", result.html.string(),
+               result.markdown.string(), result.figures.size(), result.figures_directory.string());
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{
       "sphield-report: the design-review report of a ballistic-limit study (sphield-study's\n"
@@ -77,32 +131,7 @@ int run(int argc, char** argv) {
   if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
 
   // Bad input is reported before any X server is started.
-  std::error_code ec;
-  if (!fs::is_directory(input, ec))
-    throw sphield::core::InputError(input.string() + ": no such directory");
-  // A case folder (sphield-run's RUN/, a study's cases/<id>/) reports the run inside it, run/.
-  if (!rep::is_study_directory(input) && !rep::is_run_directory(input) &&
-      rep::is_run_directory(input / "run")) {
-    input /= "run";
-  }
-  if (!rep::is_study_directory(input) && !rep::is_run_directory(input) &&
-      !rep::is_validation_directory(input)) {
-    throw sphield::core::InputError(
-        input.string() +
-        ": neither a study directory (study.json, curve.csv, cases/), a run "
-        "directory (summary.json, post.json, snapshots/) nor a validation directory "
-        "(validation.json, shots/)");
-  }
-  if (output.extension() != ".html" && output.extension() != ".htm") {
-    throw sphield::core::InputError("output '" + output.string() + "' must end in .html");
-  }
-  if (const auto parent = output.parent_path(); !parent.empty() && !fs::is_directory(parent, ec)) {
-    throw sphield::core::InputError("output folder '" + parent.string() + "' does not exist");
-  }
-  if (!options.materials_dir.empty() && !fs::is_directory(options.materials_dir, ec)) {
-    throw sphield::core::InputError("--materials '" + options.materials_dir.string() +
-                                    "': no such directory");
-  }
+  input = checked_input(input, output, options);
 
   options.render_particles = !no_render;
   if (options.render_particles && !rep::display_available()) {
@@ -118,23 +147,7 @@ int run(int argc, char** argv) {
   if (!quiet) options.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
 
   const auto result = rep::build_report(options);
-  const auto one_line = [](std::string text) {
-    std::replace(text.begin(), text.end(), '\n', ' ');
-    return text;
-  };
-  for (const auto& n : result.notices) {
-    const bool problem = std::find(result.input_problems.begin(), result.input_problems.end(), n) !=
-                         result.input_problems.end();
-    if (problem) {
-      fmt::print(stderr, "warning: {}\n", one_line(n));
-    } else if (!quiet) {
-      fmt::print(stderr, "note: {}\n", one_line(n));
-    }
-  }
-  if (!quiet) {
-    fmt::print(stderr, "wrote {} and {} with {} figures in {}\n", result.html.string(),
-               result.markdown.string(), result.figures.size(), result.figures_directory.string());
-  }
+  print_notices(result, quiet);
   if (!result.missing_headline.empty()) {
     fmt::print(stderr, "error: {}: {}; {} was written with what could be read\n", input.string(),
                result.missing_headline, result.html.string());

@@ -124,12 +124,7 @@ void check_run_directory(const fs::path& run) {
                   run.string()));
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{
-      "sphield-run: one impact end to end: sphield-layout -> sphield-solve -> "
-      "sphield-post -> sphield-report, in RUN/ laid out like a study's case "
-      "(RUN/result.json holds the verdict, RUN/report.html the report)",
-      "sphield-run"};
+struct RunCommand {
   std::string case_file;
   std::string output_dir;
   std::vector<std::string> overrides;
@@ -139,99 +134,121 @@ int run(int argc, char** argv) {
   bool dry_run = false;
   bool quiet = false;
   double progress_interval = 15;
-  app.add_option("CASE", case_file, "case file (TOML)")->required();
-  app.add_option("-o,--output", output_dir,
+};
+
+void add_options(CLI::App& app, RunCommand& o) {
+  app.add_option("CASE", o.case_file, "case file (TOML)")->required();
+  app.add_option("-o,--output", o.output_dir,
                  "run folder (created; an earlier sphield-run's is cleared and run again)")
       ->required();
-  app.add_option("--set", overrides,
+  app.add_option("--set", o.overrides,
                  "KEY=VALUE override of the case file (TOML path, e.g. case.spacing=\"0.5 mm\"); "
                  "repeatable");
-  app.add_option("--threads", threads, "solver threads (default: all usable cores)")
+  app.add_option("--threads", o.threads, "solver threads (default: all usable cores)")
       ->check(CLI::Range(1, 4096));
-  app.add_flag("--no-report", no_report, "stop after sphield-post (no sphield-report)");
-  app.add_flag("--no-render", no_render,
+  app.add_flag("--no-report", o.no_report, "stop after sphield-post (no sphield-report)");
+  app.add_flag("--no-render", o.no_render,
                "report without the VTK particle figures (no X server needed)");
-  app.add_flag("--dry-run", dry_run, "print the commands, run nothing");
-  app.add_option("--progress-interval", progress_interval,
+  app.add_flag("--dry-run", o.dry_run, "print the commands, run nothing");
+  app.add_option("--progress-interval", o.progress_interval,
                  "seconds between relayed progress lines of a running stage (default 15)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("-q,--quiet", quiet, "print only the verdict and errors");
-  sphield::core::add_version_flag(app);
-  if (const auto status = sphield::core::parse_command_line(app, argc, argv)) return *status;
+  app.add_flag("-q,--quiet", o.quiet, "print only the verdict and errors");
+}
 
-  // Bad input stops here, before anything is written.
-  const fs::path case_path = fs::absolute(case_file).lexically_normal();
-  const sphield::core::Case the_case = sphield::core::read_case(case_path, overrides);
-  const fs::path run_dir = fs::absolute(output_dir).lexically_normal();
-  check_run_directory(run_dir);
-
+// The one case of a run, as a study's case runner sees it.
+struct RunPlan {
+  sphield::core::Case the_case;
+  fs::path run_dir;
   st::RunnerConfig config;
+  st::CaseSpec spec;
+  fs::path report_exe;
+  std::vector<std::string> report_args;
+};
+
+// Reads the case and checks RUN/: bad input stops here, before anything is written.
+RunPlan plan_run(const RunCommand& o) {
+  RunPlan r;
+  const fs::path case_path = fs::absolute(o.case_file).lexically_normal();
+  r.the_case = sphield::core::read_case(case_path, o.overrides);
+  r.run_dir = fs::absolute(o.output_dir).lexically_normal();
+  check_run_directory(r.run_dir);
+
+  st::RunnerConfig& config = r.config;
   config.case_file = case_path;
-  config.case_directory = run_dir;
-  config.study_directory = run_dir.parent_path();
-  config.threads = threads ? *threads : st::usable_cores();
+  config.case_directory = r.run_dir;
+  config.study_directory = r.run_dir.parent_path();
+  config.threads = o.threads ? *o.threads : st::usable_cores();
   // As a study with the case's timing: a "not perforated" run whose debris had not reached the
   // rear wall is continued (twice at most) to the debris' arrival plus 20 % of the end time.
-  if (the_case.layers.size() >= 2) config.rear_wall_front_m = the_case.layers.back().front_m;
-  config.after_arrival_s = 0.2 * the_case.end_time_s;
+  if (r.the_case.layers.size() >= 2) config.rear_wall_front_m = r.the_case.layers.back().front_m;
+  config.after_arrival_s = 0.2 * r.the_case.end_time_s;
 
-  st::CaseSpec spec;
-  spec.diameter_m = the_case.projectile.diameter_m;
-  spec.velocity_m_s = the_case.projectile.velocity_m_s;
-  spec.angle_rad = the_case.projectile.angle_rad;
-  spec.id = st::case_id(spec.velocity_m_s, spec.angle_rad, spec.diameter_m);
-  spec.overrides = overrides;
+  r.spec.diameter_m = r.the_case.projectile.diameter_m;
+  r.spec.velocity_m_s = r.the_case.projectile.velocity_m_s;
+  r.spec.angle_rad = r.the_case.projectile.angle_rad;
+  r.spec.id = st::case_id(r.spec.velocity_m_s, r.spec.angle_rad, r.spec.diameter_m);
+  r.spec.overrides = o.overrides;
+  r.report_args = {r.run_dir.string(), "-o", (r.run_dir / "report.html").string()};
+  if (o.no_render) r.report_args.push_back("--no-render");
+  return r;
+}
 
-  fs::path report_exe;
+void print_commands(const RunCommand& o, const RunPlan& r) {
+  const st::CaseCommands c = st::case_commands(r.spec, r.config);
+  std::cout << fmt::format("in {}/\n{}\n{}\n{}\n", r.run_dir.string(),
+                           st::command_line(r.config.toolchain.layout, c.layout),
+                           st::command_line(r.config.toolchain.solve, c.solve),
+                           st::command_line(r.config.toolchain.post, c.post));
+  if (!o.no_report) std::cout << st::command_line(r.report_exe, r.report_args) << "\n";
+}
+
+// sphield-report on RUN/; false when it failed (said on stderr).
+bool report(const RunPlan& r) {
+  r.config.on_stage("report", r.run_dir / "report.log");
+  st::ProcessSpec p;
+  p.executable = r.report_exe;
+  p.arguments = r.report_args;
+  p.working_directory = r.run_dir;
+  p.log_file = r.run_dir / "report.log";
+  const st::ProcessResult pr = st::run_process(p);
+  if (pr.ok()) return true;
+  std::cerr << fmt::format("error: sphield-report: {} (see {})\n", pr.describe(),
+                           (r.run_dir / "report.log").string());
+  return false;
+}
+
+// layout -> solve -> post (the case runner), result.json, then the report.
+int execute(const RunCommand& o, RunPlan& r) {
   try {
-    config.toolchain = st::Toolchain::locate();
-    if (!no_report) report_exe = st::find_toolchain_binary("sphield-report");
+    fs::create_directories(r.run_dir);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return exit_input;
-  }
-  std::vector<std::string> report_args = {run_dir.string(), "-o",
-                                          (run_dir / "report.html").string()};
-  if (no_render) report_args.push_back("--no-render");
-
-  if (dry_run) {
-    const st::CaseCommands c = st::case_commands(spec, config);
-    std::cout << fmt::format("in {}/\n{}\n{}\n{}\n", run_dir.string(),
-                             st::command_line(config.toolchain.layout, c.layout),
-                             st::command_line(config.toolchain.solve, c.solve),
-                             st::command_line(config.toolchain.post, c.post));
-    if (!no_report) std::cout << st::command_line(report_exe, report_args) << "\n";
-    return 0;
-  }
-
-  try {
-    fs::create_directories(run_dir);
-  } catch (const std::exception& e) {
-    std::cerr << "error: cannot create " << run_dir.string() << ": "
+    std::cerr << "error: cannot create " << r.run_dir.string() << ": "
               << sphield::core::one_line(e.what()) << "\n";
     return exit_io;
   }
-  if (!quiet) {
-    fmt::print(stderr, "sphield-run: {} ({}), {} thread(s), in {}\n", the_case.name, spec.id,
-               config.threads, run_dir.string());
+  if (!o.quiet) {
+    fmt::print(stderr, "sphield-run: {} ({}), {} thread(s), in {}\n", r.the_case.name, r.spec.id,
+               r.config.threads, r.run_dir.string());
   }
-  ProgressRelay relay(progress_interval, !quiet);
+  ProgressRelay relay(o.progress_interval, !o.quiet);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  config.on_stage = [&](const std::string& stage, const fs::path& log) {
-    if (!quiet) {
+  r.config.on_stage = [&](const std::string& stage, const fs::path& log) {
+    if (!o.quiet) {
       fmt::print(stderr, "sphield-run: [{:.0f} s] {} (log {})\n", elapsed(), stage, log.string());
     }
     relay.follow(stage, log);
   };
 
-  const st::CaseResult result = st::run_case(spec, config);
+  const st::CaseResult result = st::run_case(r.spec, r.config);
+  const fs::path result_file = r.run_dir / "result.json";
   try {
-    st::write_file_atomically(run_dir / "result.json", st::to_json(result).dump(2) + "\n");
+    st::write_file_atomically(result_file, st::to_json(result).dump(2) + "\n");
   } catch (const std::exception& e) {
-    std::cerr << "error: cannot write " << (run_dir / "result.json").string() << ": "
+    std::cerr << "error: cannot write " << result_file.string() << ": "
               << sphield::core::one_line(e.what()) << "\n";
     return exit_io;
   }
@@ -240,39 +257,50 @@ int run(int argc, char** argv) {
     std::cerr << "error: " << result.message << "\n";
     status = exit_run_failed;
   }
-
   // The report, also of a run that decided nothing (it says what is missing), when the solver
   // wrote something to report.
   std::error_code ec;
-  const bool reportable = fs::is_regular_file(run_dir / "run" / "summary.json", ec);
-  if (!no_report && reportable) {
-    config.on_stage("report", run_dir / "report.log");
-    st::ProcessSpec p;
-    p.executable = report_exe;
-    p.arguments = report_args;
-    p.working_directory = run_dir;
-    p.log_file = run_dir / "report.log";
-    const st::ProcessResult pr = st::run_process(p);
-    if (!pr.ok()) {
-      std::cerr << fmt::format("error: sphield-report: {} (see {})\n", pr.describe(),
-                               (run_dir / "report.log").string());
-      status = exit_run_failed;
-    }
-  }
+  const bool reportable = fs::is_regular_file(r.run_dir / "run" / "summary.json", ec);
+  if (!o.no_report && reportable && !report(r)) status = exit_run_failed;
   relay.follow("", {});
 
   std::string verdict = std::string(st::to_string(result.verdict));
   if (result.verdict != st::Verdict::failed && !result.failure_mode.empty()) {
     verdict += " (" + result.failure_mode + ")";
   }
-  std::cout << fmt::format(
-      "{}: {}, {:.0f} s{}\n", (run_dir / "result.json").string(), verdict, elapsed(),
-      status == 0 && !no_report ? "; report " + (run_dir / "report.html").string() : std::string());
+  std::cout << fmt::format("{}: {}, {:.0f} s{}\n", result_file.string(), verdict, elapsed(),
+                           status == 0 && !o.no_report
+                               ? "; report " + (r.run_dir / "report.html").string()
+                               : std::string());
   return status;
+}
+
+int run(const RunCommand& o) {
+  RunPlan r = plan_run(o);
+  try {
+    r.config.toolchain = st::Toolchain::locate();
+    if (!o.no_report) r.report_exe = st::find_toolchain_binary("sphield-report");
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
+    return exit_input;
+  }
+  if (o.dry_run) {
+    print_commands(o, r);
+    return 0;
+  }
+  return execute(o, r);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return sphield::core::run_guarded([&] { return run(argc, argv); });
+  CLI::App app{
+      "sphield-run: one impact end to end: sphield-layout -> sphield-solve -> "
+      "sphield-post -> sphield-report, in RUN/ laid out like a study's case "
+      "(RUN/result.json holds the verdict, RUN/report.html the report)",
+      "sphield-run"};
+  sphield::core::add_version_flag(app);
+  RunCommand o;
+  add_options(app, o);
+  return sphield::core::run_main(app, argc, argv, [&] { return run(o); });
 }

@@ -15,6 +15,7 @@
 #include <variant>
 
 #include "calibration.hpp"
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "solver/materials/material_library.hpp"
 
@@ -96,9 +97,9 @@ std::string toml_snippet(const tools::Calibration& c, const tools::CalibrationOp
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Calibrate the composite damage model (seed eqs 12-16) on simulated dynamic uniaxial tests"};
-  app.set_version_flag("--version", std::string("sphield-calibrate-composite ") + SPHIELD_VERSION +
-                                        " (" + SPHIELD_GIT_REVISION + ")");
+      "Calibrate the composite damage model (seed eqs 12-16) on simulated dynamic uniaxial tests",
+      "sphield-calibrate-composite"};
+  core::add_version_flag(app);
   std::string file, md_out, toml_out;
   tools::CalibrationOptions opt;
   app.add_option("material", file, "material file (model = \"composite_damage\")")
@@ -118,8 +119,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(50, 100000));
   app.add_option("--markdown", md_out, "write the results table (Markdown) here");
   app.add_option("--toml", toml_out, "write the [damage], [dissipation], [failure] sections here");
-  CLI11_PARSE(app, argc, argv);
-  try {
+  return core::run_main(app, argc, argv, [&] {
     const std::filesystem::path path(file);
     const auto material = solver::load_material(path.parent_path(), path.stem().string());
     const auto* model = std::get_if<solver::CompositeDamageModel>(&material.model);
@@ -131,12 +131,6 @@ int main(int argc, char** argv) {
     std::cout << md << "\n" << snippet;
     if (!md_out.empty()) std::ofstream(md_out) << md;
     if (!toml_out.empty()) std::ofstream(toml_out) << snippet;
-  } catch (const core::InputError& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -1,6 +1,6 @@
 // sphield-calibrate-spall: fits the metal_damage constants sigma*, B, eta0 (and then D* and
 // Lambda1) of a material file to measured flyer-plate spall strengths, with the 1-D flyer-plate
-// model of flyer_plate.hpp (issue 4; the procedure is in studies/calibration/README.md).
+// model of flyer_plate.hpp (the procedure is in studies/calibration/README.md).
 //
 //   sphield-calibrate-spall --material Al6061-T6 --velocity 196,288,490
 //       --spall 0.81,0.96,1.08 --pressure 1.4,2.2,3.8 --fit -o cal.json
@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cli_main.hpp"
 #include "core/input_error.hpp"
 #include "core/particle_file.hpp"
 #include "core/units.hpp"
@@ -229,191 +230,216 @@ FlyerPlateResult analyse_run(const std::filesystem::path& run, double rho0, doub
   return r;
 }
 
+struct SpallCommand {
+  std::string material, materials_dir = "materials", velocities, spalls, pressures, output;
+  std::string flyer = "2 mm", target = "4 mm", cell = "10 um";
+  bool fit = false, derive = false;
+  double threshold_min = 0;
+  int max_evaluations = 120;
+  std::vector<std::string> runs;
+};
+
+void add_options(CLI::App& app, SpallCommand& o) {
+  app.add_option("--material", o.material, "material name (materials/NAME.toml)")->required();
+  app.add_option("--materials-dir", o.materials_dir, "material library folder");
+  app.add_option("--velocity", o.velocities, "impact velocities, m/s, comma separated")->required();
+  app.add_option("--spall", o.spalls, "measured spall strengths, GPa, comma separated (0 = none)");
+  app.add_option("--pressure", o.pressures,
+                 "measured peak stresses, GPa, comma separated (0 = none)");
+  app.add_option("--flyer", o.flyer, "flyer thickness (symmetric impact, same material)");
+  app.add_option("--target", o.target, "target thickness");
+  app.add_option("--cell", o.cell, "cell size");
+  app.add_flag("--fit", o.fit, "fit sigma*, B, eta0 (then D* and Lambda1) to the spall strengths");
+  app.add_flag("--derive", o.derive, "set Lambda1 and D* from the runs (implied by --fit)");
+  app.add_option("--threshold-min", o.threshold_min, "lower bound of sigma* in the fit (GPa)");
+  app.add_option("--max-evaluations", o.max_evaluations,
+                 "Nelder-Mead budget (each = one run per velocity)");
+  app.add_option("-o,--output", o.output,
+                 "JSON file with the setup, the results and the constants");
+  app.add_option("--from-runs", o.runs,
+                 "analyse sphield-solve run folders (one per velocity) instead of the 1-D model")
+      ->delimiter(',');
+}
+
+std::vector<Test> read_tests(const SpallCommand& o) {
+  std::vector<Test> tests;
+  for (double v : split_numbers("--velocity", o.velocities, 1.0)) tests.push_back({v, 0, 0});
+  const auto sp = split_numbers("--spall", o.spalls, 1e9);
+  const auto pr = split_numbers("--pressure", o.pressures, 1e9);
+  if (sp.size() > tests.size() || pr.size() > tests.size()) {
+    throw sphield::core::InputError("--spall / --pressure: more values than --velocity has (" +
+                                    std::to_string(tests.size()) + ")");
+  }
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (i < sp.size()) tests[i].spall = sp[i];
+    if (i < pr.size()) tests[i].pressure = pr[i];
+  }
+  return tests;
+}
+
+// --from-runs: the gauges of SPH runs instead of the 1-D model.
+int analyse_runs(const SpallCommand& o, const std::vector<Test>& tests,
+                 const MetalDamageParams& p) {
+  if (o.runs.size() != tests.size()) {
+    throw sphield::core::InputError("--from-runs: give one run folder per --velocity");
+  }
+  std::vector<FlyerPlateResult> results;
+  for (const auto& run : o.runs) {
+    results.push_back(analyse_run(run, p.eos.reference_density, p.eos.sound_speed));
+  }
+  std::cout << "SPH runs (gauge: mean over the target's mid-plane particles near the axis; "
+               "-sigma_xx is -sigma_yy there)\n";
+  print_table(tests, results, std::cout);
+  if (o.output.empty()) return 0;
+  nlohmann::json j;
+  j["material"] = o.material;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    const auto& r = results[i];
+    j["runs"].push_back({{"run", o.runs[i]},
+                         {"velocity_m_s", tests[i].velocity},
+                         {"spall_strength_pa", r.spall_strength},
+                         {"peak_stress_pa", r.peak_stress},
+                         {"peak_pressure_pa", r.peak_pressure},
+                         {"time_s", r.time},
+                         {"free_surface_velocity_m_s", r.free_surface_velocity}});
+  }
+  std::ofstream(o.output) << j.dump(1) << "\n";
+  return 0;
+}
+
+// --fit: sigma*, B and eta0 by Nelder-Mead against the measured spall strengths.
+MetalDamageParams fit_kinetics(const SpallCommand& o, const FlyerPlateSetup& base,
+                               const std::vector<Test>& tests, MetalDamageParams p,
+                               int& evaluations) {
+  const auto apply = [&](const std::vector<double>& x) {
+    MetalDamageParams q = p;
+    q.nucleation_threshold = o.threshold_min * 1e9 + std::exp(x[0]);
+    q.nucleation_rate = std::exp(x[1]);
+    q.viscosity = std::exp(x[2]);
+    return q;
+  };
+  const auto objective = [&](const std::vector<double>& x) {
+    const double f = misfit(run_all(base, apply(x), tests), tests);
+    std::cerr << fmt::format(
+        "  sigma* {:.4g} GPa  B {:.4g} 1/(Pa s)  eta0 {:.4g} Pa s  misfit {:.4g}\n",
+        o.threshold_min + std::exp(x[0]) / 1e9, std::exp(x[1]), std::exp(x[2]), f);
+    return f;
+  };
+  const auto best =
+      nelder_mead(objective,
+                  {std::log(std::max(p.nucleation_threshold - o.threshold_min * 1e9, 1e6)),
+                   std::log(p.nucleation_rate), std::log(p.viscosity)},
+                  0.4, o.max_evaluations, evaluations);
+  return apply(best);
+}
+
+// --derive: Lambda1 and D* from the runs.
+void derive_dissipation(const FlyerPlateSetup& base, const std::vector<Test>& tests,
+                        MetalDamageParams& p) {
+  // Lambda1: the fracture heat int Lambda1 omega_dot^2 dt may not exceed half the work of
+  // pore opening int (-p) d omega at the spall plane in any run.
+  auto r = run_all(base, p, tests);
+  double ratio = 0;
+  for (const auto& ri : r) ratio = std::max(ratio, ri.fracture_heat_ratio);
+  if (ratio > 0) {
+    p.volume_damage_dissipation *= 0.5 / ratio;
+    p.shear_damage_dissipation = p.volume_damage_dissipation;
+  }
+  // D*: the geometric mean of the largest specific dissipation away from the spall planes
+  // (any run) and the smallest one on the planes of the runs that spall through
+  // (omega >= 0.3), so that those planes fail and the bulk does not.
+  r = run_all(base, p, tests);
+  double bulk = 0, plane = std::numeric_limits<double>::infinity();
+  for (const auto& ri : r) {
+    bulk = std::max(bulk, ri.bulk_dissipation);
+    if (ri.max_volume_damage >= 0.3) plane = std::min(plane, ri.spall_plane_dissipation);
+  }
+  if (std::isfinite(plane) && plane > bulk) {
+    p.critical_dissipation = std::sqrt(plane * bulk);
+  } else {
+    std::cerr << "warning: no run spalls through, or its plane dissipates less than the bulk: D* "
+                 "left infinite\n";
+  }
+}
+
+void write_results(const SpallCommand& o, const FlyerPlateSetup& base,
+                   const std::vector<Test>& tests, const std::vector<FlyerPlateResult>& results,
+                   const MetalDamageParams& p, int evaluations) {
+  nlohmann::json j;
+  j["material"] = o.material;
+  j["setup"] = {{"flyer_thickness_m", base.flyer_thickness},
+                {"target_thickness_m", base.target_thickness},
+                {"cell_size_m", base.cell_size},
+                {"evaluations", evaluations}};
+  j["constants"] = {{"nucleation_threshold_pa", p.nucleation_threshold},
+                    {"nucleation_rate_per_pa_s", p.nucleation_rate},
+                    {"viscosity_pa_s", p.viscosity},
+                    {"volume_damage_dissipation_pa_s", p.volume_damage_dissipation},
+                    {"critical_dissipation_j_kg",
+                     std::isfinite(p.critical_dissipation) ? p.critical_dissipation : -1.0}};
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    const auto& r = results[i];
+    j["runs"].push_back({{"velocity_m_s", tests[i].velocity},
+                         {"spall_measured_pa", tests[i].spall},
+                         {"pressure_measured_pa", tests[i].pressure},
+                         {"spall_strength_pa", r.spall_strength},
+                         {"peak_stress_pa", r.peak_stress},
+                         {"peak_pressure_pa", r.peak_pressure},
+                         {"strain_rate_per_s", r.strain_rate},
+                         {"max_volume_damage", r.max_volume_damage},
+                         {"spall_plane_m", r.spall_plane},
+                         {"spall_plane_dissipation_j_kg", r.spall_plane_dissipation},
+                         {"bulk_dissipation_j_kg", r.bulk_dissipation},
+                         {"failed_cells", r.failed_cells},
+                         {"energy_error", r.energy_error},
+                         {"time_s", r.time},
+                         {"free_surface_velocity_m_s", r.free_surface_velocity},
+                         {"gauge_pressure_pa", r.gauge_pressure},
+                         {"gauge_stress_pa", r.gauge_stress}});
+  }
+  std::ofstream(o.output) << j.dump(1) << "\n";
+}
+
+int calibrate(const SpallCommand& o) {
+  namespace g = sphield::core;
+  const auto mat = sphield::solver::load_material(o.materials_dir, o.material);
+  const auto* model = std::get_if<sphield::solver::MetalDamageModel>(&mat.model);
+  if (!model) throw g::InputError(o.material + ": model must be metal_damage");
+  MetalDamageParams p = model->params();
+  p.critical_dissipation = std::numeric_limits<double>::infinity();  // no failure while fitting
+  const std::vector<Test> tests = read_tests(o);
+  FlyerPlateSetup base;
+  base.flyer_thickness = g::parse_quantity(o.flyer, g::QuantityKind::length);
+  base.target_thickness = g::parse_quantity(o.target, g::QuantityKind::length);
+  base.cell_size = g::parse_quantity(o.cell, g::QuantityKind::length);
+  if (!o.runs.empty()) return analyse_runs(o, tests, p);
+
+  int evaluations = 0;
+  if (o.fit) p = fit_kinetics(o, base, tests, p, evaluations);
+  if (o.fit || o.derive) {
+    derive_dissipation(base, tests, p);
+  } else {
+    p.critical_dissipation = model->params().critical_dissipation;
+  }
+  const auto results = run_all(base, p, tests);
+  print_table(tests, results, std::cout);
+  std::cout << fmt::format(
+      "\nconstants: nucleation_threshold = \"{:.4g} GPa\", nucleation_rate = \"{:.4g} "
+      "1/(Pa*s)\", viscosity = \"{:.4g} Pa*s\", volume_damage_dissipation = \"{:.4g} Pa*s\", "
+      "critical_dissipation = \"{:.4g} J/kg\"\n",
+      p.nucleation_threshold / 1e9, p.nucleation_rate, p.viscosity, p.volume_damage_dissipation,
+      p.critical_dissipation);
+  if (!o.output.empty()) write_results(o, base, tests, results, p, evaluations);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sphield-calibrate-spall: fit the metal_damage spall constants to flyer-plate data"};
-  std::string material, materials_dir = "materials", velocities, spalls, pressures, output;
-  std::string flyer = "2 mm", target = "4 mm", cell = "10 um";
-  bool fit = false, derive = false, version = false;
-  double threshold_min = 0;
-  int max_evaluations = 120;
-  app.add_option("--material", material, "material name (materials/NAME.toml)")->required();
-  app.add_option("--materials-dir", materials_dir, "material library folder");
-  app.add_option("--velocity", velocities, "impact velocities, m/s, comma separated")->required();
-  app.add_option("--spall", spalls, "measured spall strengths, GPa, comma separated (0 = none)");
-  app.add_option("--pressure", pressures,
-                 "measured peak stresses, GPa, comma separated (0 = none)");
-  app.add_option("--flyer", flyer, "flyer thickness (symmetric impact, same material)");
-  app.add_option("--target", target, "target thickness");
-  app.add_option("--cell", cell, "cell size");
-  app.add_flag("--fit", fit, "fit sigma*, B, eta0 (then D* and Lambda1) to the spall strengths");
-  app.add_flag("--derive", derive, "set Lambda1 and D* from the runs (implied by --fit)");
-  app.add_option("--threshold-min", threshold_min, "lower bound of sigma* in the fit (GPa)");
-  app.add_option("--max-evaluations", max_evaluations,
-                 "Nelder-Mead budget (each = one run per velocity)");
-  app.add_option("-o,--output", output, "JSON file with the setup, the results and the constants");
-  std::vector<std::string> runs;
-  app.add_option("--from-runs", runs,
-                 "analyse sphield-solve run folders (one per velocity) instead of the 1-D model")
-      ->delimiter(',');
-  app.add_flag("--version", version, "print the version");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  if (version) {
-    std::cout << "sphield-calibrate-spall 0.1.0\n";
-    return 0;
-  }
-  try {
-    namespace g = sphield::core;
-    const auto mat = sphield::solver::load_material(materials_dir, material);
-    const auto* model = std::get_if<sphield::solver::MetalDamageModel>(&mat.model);
-    if (!model) throw g::InputError(material + ": model must be metal_damage");
-    MetalDamageParams p = model->params();
-    p.critical_dissipation = std::numeric_limits<double>::infinity();  // no failure while fitting
-
-    std::vector<Test> tests;
-    for (double v : split_numbers("--velocity", velocities, 1.0)) tests.push_back({v, 0, 0});
-    const auto sp = split_numbers("--spall", spalls, 1e9),
-               pr = split_numbers("--pressure", pressures, 1e9);
-    if (sp.size() > tests.size() || pr.size() > tests.size()) {
-      throw g::InputError("--spall / --pressure: more values than --velocity has (" +
-                          std::to_string(tests.size()) + ")");
-    }
-    for (std::size_t i = 0; i < tests.size(); ++i) {
-      if (i < sp.size()) tests[i].spall = sp[i];
-      if (i < pr.size()) tests[i].pressure = pr[i];
-    }
-    FlyerPlateSetup base;
-    base.flyer_thickness = g::parse_quantity(flyer, g::QuantityKind::length);
-    base.target_thickness = g::parse_quantity(target, g::QuantityKind::length);
-    base.cell_size = g::parse_quantity(cell, g::QuantityKind::length);
-
-    if (!runs.empty()) {
-      if (runs.size() != tests.size())
-        throw g::InputError("--from-runs: give one run folder per --velocity");
-      std::vector<FlyerPlateResult> results;
-      for (const auto& run : runs)
-        results.push_back(analyse_run(run, p.eos.reference_density, p.eos.sound_speed));
-      std::cout << "SPH runs (gauge: mean over the target's mid-plane particles near the axis; "
-                   "-sigma_xx is -sigma_yy there)\n";
-      print_table(tests, results, std::cout);
-      if (!output.empty()) {
-        nlohmann::json j;
-        j["material"] = material;
-        for (std::size_t i = 0; i < tests.size(); ++i)
-          j["runs"].push_back({{"run", runs[i]},
-                               {"velocity_m_s", tests[i].velocity},
-                               {"spall_strength_pa", results[i].spall_strength},
-                               {"peak_stress_pa", results[i].peak_stress},
-                               {"peak_pressure_pa", results[i].peak_pressure},
-                               {"time_s", results[i].time},
-                               {"free_surface_velocity_m_s", results[i].free_surface_velocity}});
-        std::ofstream(output) << j.dump(1) << "\n";
-      }
-      return 0;
-    }
-    int evaluations = 0;
-    if (fit) {
-      const auto apply = [&](const std::vector<double>& x) {
-        MetalDamageParams q = p;
-        q.nucleation_threshold = threshold_min * 1e9 + std::exp(x[0]);
-        q.nucleation_rate = std::exp(x[1]);
-        q.viscosity = std::exp(x[2]);
-        return q;
-      };
-      const auto objective = [&](const std::vector<double>& x) {
-        const double f = misfit(run_all(base, apply(x), tests), tests);
-        std::cerr << fmt::format(
-            "  sigma* {:.4g} GPa  B {:.4g} 1/(Pa s)  eta0 {:.4g} Pa s  misfit {:.4g}\n",
-            threshold_min + std::exp(x[0]) / 1e9, std::exp(x[1]), std::exp(x[2]), f);
-        return f;
-      };
-      const auto best =
-          nelder_mead(objective,
-                      {std::log(std::max(p.nucleation_threshold - threshold_min * 1e9, 1e6)),
-                       std::log(p.nucleation_rate), std::log(p.viscosity)},
-                      0.4, max_evaluations, evaluations);
-      p = apply(best);
-    }
-    if (fit || derive) {
-      // Lambda1: the fracture heat int Lambda1 omega_dot^2 dt may not exceed half the work of
-      // pore opening int (-p) d omega at the spall plane in any run.
-      auto r = run_all(base, p, tests);
-      double ratio = 0;
-      for (const auto& ri : r) ratio = std::max(ratio, ri.fracture_heat_ratio);
-      if (ratio > 0) {
-        p.volume_damage_dissipation *= 0.5 / ratio;
-        p.shear_damage_dissipation = p.volume_damage_dissipation;
-      }
-      // D*: the geometric mean of the largest specific dissipation away from the spall planes
-      // (any run) and the smallest one on the planes of the runs that spall through
-      // (omega >= 0.3), so that those planes fail and the bulk does not.
-      r = run_all(base, p, tests);
-      double bulk = 0, plane = std::numeric_limits<double>::infinity();
-      for (const auto& ri : r) {
-        bulk = std::max(bulk, ri.bulk_dissipation);
-        if (ri.max_volume_damage >= 0.3) plane = std::min(plane, ri.spall_plane_dissipation);
-      }
-      if (std::isfinite(plane) && plane > bulk)
-        p.critical_dissipation = std::sqrt(plane * bulk);
-      else
-        std::cerr << "warning: no run spalls through, or its plane dissipates less than the bulk: "
-                     "D* left infinite\n";
-    } else {
-      p.critical_dissipation = model->params().critical_dissipation;
-    }
-    const auto results = run_all(base, p, tests);
-    print_table(tests, results, std::cout);
-    std::cout << fmt::format(
-        "\nconstants: nucleation_threshold = \"{:.4g} GPa\", nucleation_rate = \"{:.4g} "
-        "1/(Pa*s)\", "
-        "viscosity = \"{:.4g} Pa*s\", volume_damage_dissipation = \"{:.4g} Pa*s\", "
-        "critical_dissipation = "
-        "\"{:.4g} J/kg\"\n",
-        p.nucleation_threshold / 1e9, p.nucleation_rate, p.viscosity, p.volume_damage_dissipation,
-        p.critical_dissipation);
-    if (!output.empty()) {
-      nlohmann::json j;
-      j["material"] = material;
-      j["setup"] = {{"flyer_thickness_m", base.flyer_thickness},
-                    {"target_thickness_m", base.target_thickness},
-                    {"cell_size_m", base.cell_size},
-                    {"evaluations", evaluations}};
-      j["constants"] = {{"nucleation_threshold_pa", p.nucleation_threshold},
-                        {"nucleation_rate_per_pa_s", p.nucleation_rate},
-                        {"viscosity_pa_s", p.viscosity},
-                        {"volume_damage_dissipation_pa_s", p.volume_damage_dissipation},
-                        {"critical_dissipation_j_kg",
-                         std::isfinite(p.critical_dissipation) ? p.critical_dissipation : -1.0}};
-      for (std::size_t i = 0; i < tests.size(); ++i) {
-        const auto& r = results[i];
-        j["runs"].push_back({{"velocity_m_s", tests[i].velocity},
-                             {"spall_measured_pa", tests[i].spall},
-                             {"pressure_measured_pa", tests[i].pressure},
-                             {"spall_strength_pa", r.spall_strength},
-                             {"peak_stress_pa", r.peak_stress},
-                             {"peak_pressure_pa", r.peak_pressure},
-                             {"strain_rate_per_s", r.strain_rate},
-                             {"max_volume_damage", r.max_volume_damage},
-                             {"spall_plane_m", r.spall_plane},
-                             {"spall_plane_dissipation_j_kg", r.spall_plane_dissipation},
-                             {"bulk_dissipation_j_kg", r.bulk_dissipation},
-                             {"failed_cells", r.failed_cells},
-                             {"energy_error", r.energy_error},
-                             {"time_s", r.time},
-                             {"free_surface_velocity_m_s", r.free_surface_velocity},
-                             {"gauge_pressure_pa", r.gauge_pressure},
-                             {"gauge_stress_pa", r.gauge_stress}});
-      }
-      std::ofstream(output) << j.dump(1) << "\n";
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << sphield::core::one_line(e.what()) << "\n";
-    return 2;
-  }
-  return 0;
+  CLI::App app{"sphield-calibrate-spall: fit the metal_damage spall constants to flyer-plate data",
+               "sphield-calibrate-spall"};
+  sphield::core::add_version_flag(app);
+  SpallCommand o;
+  add_options(app, o);
+  return sphield::core::run_main(app, argc, argv, [&] { return calibrate(o); });
 }
