@@ -11,6 +11,9 @@
 
 namespace sphield::postproc {
 
+// eq (8), eq (16): the solver's failure criterion of limiting specific dissipation (D reaches D*
+// for the metals, D^C reaches D*^C for the composites) sets the "failed" field; here it is read
+// back as the failed flag that makes a particle broken.
 std::vector<char> failed_flags(const core::ParticleSet& particles) {
   std::vector<char> failed(particles.size(), 0);
   const auto it = particles.scalars.find("failed");
