@@ -250,94 +250,60 @@ double Simulation::mean_neighbours() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Pair passes
+// Pair passes (solver/pair/): the particle store as the passes read it, and the two calls.
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__)
-#define SPHIELD_DISPATCH_FMA 1
-#else
-#define SPHIELD_DISPATCH_FMA 0  // other compilers / CPUs, or a build already for AVX2 (-march)
-#endif
-#define SPHIELD_PASS(name) name
-#include "solver/detail/pair_passes.inc"
-#undef SPHIELD_PASS
-#if SPHIELD_DISPATCH_FMA
-// The same passes for CPUs with AVX2 and FMA (every x86-64 server since 2013): compiled for them
-// here and chosen at run time (Simulation::fma_), so the default build stays portable. Inline
-// helpers from headers (the kernel, Eigen) are inlined into these with the wider instruction set;
-// their out-of-line copies stay baseline. Fused multiply-adds change the round-off (not the
-// arithmetic's order): results agree with the baseline passes to round-off, not bit for bit.
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
-#define SPHIELD_PASS(name) name##_fma
-#include "solver/detail/pair_passes.inc"
-#undef SPHIELD_PASS
-#pragma GCC pop_options
-#else
-// No second build: the dispatch calls the baseline passes.
-template <int D, bool Axi, bool Thermal, bool Correct>
-void Simulation::gradient_pass_fma() {
-  gradient_pass<D, Axi, Thermal, Correct>();
-}
-template <int D, bool Axi, bool Correct>
-void Simulation::force_pass_fma() {
-  force_pass<D, Axi, Correct>();
-}
-#endif
+bool Simulation::fma_passes_available() { return pair::avx2_fma_available(); }
 
-bool Simulation::fma_passes_available() {
-#if SPHIELD_DISPATCH_FMA
-  static const bool available = [] {
-    const char* isa = std::getenv("SPHIELD_ISA");
-    if (isa && std::string_view(isa) == "baseline") return false;
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  }();
-  return available;
-#else
-  return false;
-#endif
-}
-
-template <int D, bool Axi>
-void Simulation::gradient_pass_for() {
-  const bool correct = case_.solver.gradient_correction;
-  if (thermal_) {
-    if (correct)
-      fma_ ? gradient_pass_fma<D, Axi, true, true>() : gradient_pass<D, Axi, true, true>();
-    else
-      fma_ ? gradient_pass_fma<D, Axi, true, false>() : gradient_pass<D, Axi, true, false>();
-  } else {
-    if (correct)
-      fma_ ? gradient_pass_fma<D, Axi, false, true>() : gradient_pass<D, Axi, false, true>();
-    else
-      fma_ ? gradient_pass_fma<D, Axi, false, false>() : gradient_pass<D, Axi, false, false>();
+pair::PassInput Simulation::pair_pass_input() const {
+  pair::PassInput in;
+  pair::Fields& f = in.fields;
+  f.n = n_;
+  f.n_total = n_total_;
+  for (int d = 0; d < 3; ++d) {
+    f.x[d] = x_[d].data();
+    f.v[d] = v_[d].data();
   }
+  f.h = h_.data();
+  f.volume = vol_.data();
+  f.mass = m_.data();
+  f.density = rho_.data();
+  f.sound_speed = cs_.data();
+  f.pressure = p_.data();
+  f.temperature = temp_.data();
+  f.conductivity = kappa_.data();
+  for (int c = 0; c < 6; ++c) {
+    f.P[c] = P_[c].data();
+    f.R[c] = R_[c].data();
+  }
+  f.body = body_.data();
+  f.h0 = h0_.data();
+  f.state = state_.data();
+  f.correction = corr_.empty() ? nullptr : corr_.data();
+  in.neighbours = {&nbr_, nbr_upper_.data()};
+  pair::Settings& s = in.settings;
+  s.kernel = &*kernel_;
+  s.inv_q0 = 1.0 / q0_shape_;
+  s.dimension = dim_;
+  s.axisymmetric = axi_;
+  s.thermal = thermal_;
+  s.gradient_correction = case_.solver.gradient_correction;
+  s.artificial_stress = case_.solver.artificial_stress;
+  s.alpha = case_.solver.artificial_viscosity_alpha;
+  s.beta = case_.solver.artificial_viscosity_beta;
+  s.avx2_fma = fma_;
+  return in;
 }
 
 void Simulation::run_gradient_pass() {
-  if (dim_ == 3)
-    gradient_pass_for<3, false>();
-  else if (axi_)
-    gradient_pass_for<2, true>();
-  else
-    gradient_pass_for<2, false>();
-}
-
-template <int D, bool Axi>
-void Simulation::force_pass_for() {
-  if (!corr_.empty())
-    fma_ ? force_pass_fma<D, Axi, true>() : force_pass<D, Axi, true>();
-  else
-    fma_ ? force_pass_fma<D, Axi, false>() : force_pass<D, Axi, false>();
+  const pair::GradientOutput out{L_.data(), corr_.empty() ? nullptr : corr_.data(), grad_t2_.data(),
+                                 cond_.data()};
+  pair::run_gradient_pass(pair_pass_input(), pair_lists_, out);
 }
 
 void Simulation::run_force_pass() {
-  if (dim_ == 3)
-    force_pass_for<3, false>();
-  else if (axi_)
-    force_pass_for<2, true>();
-  else
-    force_pass_for<2, false>();
+  const pair::ForceOutput out{
+      {a_[0].data(), a_[1].data(), a_[2].data()}, de_.data(), vsig_.data(), cond_.data()};
+  pair::run_force_pass(pair_pass_input(), pair_lists_, out);
 }
 
 // Hourglass control (solver.hourglass_stiffness): for each pair of one body that were

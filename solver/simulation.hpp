@@ -37,11 +37,11 @@
 
 #include "core/case.hpp"
 #include "core/particle_set.hpp"
-#include "solver/detail/neighbour_records.hpp"
 #include "solver/ghosts.hpp"
 #include "solver/kernels.hpp"
 #include "solver/materials/material_library.hpp"
 #include "solver/neighbours.hpp"
+#include "solver/pair/pair_passes.hpp"
 
 namespace sphield::solver {
 
@@ -132,19 +132,8 @@ class Simulation {
   void refresh_ghost_stress();
   void update_materials(double dt);
   void compute_initial_rates();
-  // The pair passes, each in a baseline and an AVX2 + FMA build (solver/detail/pair_passes.inc).
-  template <int D, bool Axi, bool Thermal, bool Correct>
-  void gradient_pass();
-  template <int D, bool Axi, bool Thermal, bool Correct>
-  void gradient_pass_fma();
-  template <int D, bool Axi>
-  void gradient_pass_for();
-  template <int D, bool Axi, bool Correct>
-  void force_pass();
-  template <int D, bool Axi, bool Correct>
-  void force_pass_fma();
-  template <int D, bool Axi>
-  void force_pass_for();
+  // The two pair passes of a step (solver/pair/pair_passes.hpp), over this particle store.
+  [[nodiscard]] pair::PassInput pair_pass_input() const;
   void run_gradient_pass();
   void run_force_pass();
   void hourglass_pass();
@@ -193,61 +182,14 @@ class Simulation {
   std::vector<Mat3> F_;
   std::vector<double> body_shear_;
   std::vector<Mat3> corr_;  // force_correction: C_i (corrected grad = C_i grad W), real + ghosts
-  std::vector<double> cond_, grad_t2_, vsig_, drho_trace_, dh_trace_;
+  std::vector<double> cond_, grad_t2_, vsig_;
   NeighbourList nbr_;
-  // Pairs inside the kernel support found by this step's gradient pass (laid out like nbr_,
-  // pair_lower_[i] + pair_count_[i] of them from nbr_.offsets[i], see below): neighbour, grad-W
-  // factor, h_ij, and the artificial-stress factor (W/W(dp))^4. The force pass of the same step
-  // reuses them.
-  std::vector<std::uint32_t> pair_j_, pair_count_;
-  std::vector<double> pair_f_, pair_h_, pair_fn_;
   // Each particle's list is split at rebuilds into partners j < i, then j > i (from
-  // nbr_upper_[i]). The passes evaluate each pair once, from its lower index, in blocks of
-  // particles (pass_blocks_, one per thread): a partner in the same block gets its half through
-  // the per-particle sums, one in a later block evaluates the pair itself before its block's
-  // own pairs. The gradient pass stores those block-boundary pairs first in the partner's
-  // pair slots (pair_lower_[i] of them, ascending partner index), then the pairs j > i
-  // (pair_count_[i]). A particle's sums run over its partners j < i in ascending order, then
-  // j > i in list order, whatever the blocks: results do not depend on the thread count.
-  std::vector<std::uint32_t> nbr_upper_, pair_lower_, pass_blocks_;
-  std::vector<detail::GradientSums<2>> gradient_sums2_;
-  std::vector<detail::GradientSums<3>> gradient_sums3_;
-  std::vector<detail::ForceSums<2>> force_sums2_;
-  std::vector<detail::ForceSums<3>> force_sums3_;
-  template <int D>
-  std::vector<detail::GradientSums<D>>& gradient_sums() {
-    if constexpr (D == 3)
-      return gradient_sums3_;
-    else
-      return gradient_sums2_;
-  }
-  template <int D>
-  std::vector<detail::ForceSums<D>>& force_sums() {
-    if constexpr (D == 3)
-      return force_sums3_;
-    else
-      return force_sums2_;
-  }
-  // Packed per-particle copies of what the pair passes gather from neighbours (real + ghosts),
-  // refilled at the start of each pass; 2-D and axisymmetric runs use the D = 2 arrays.
-  std::vector<detail::KinematicRecord<2>> kinematic2_;
-  std::vector<detail::KinematicRecord<3>> kinematic3_;
-  std::vector<detail::ForceRecord<2>> force2_;
-  std::vector<detail::ForceRecord<3>> force3_;
-  template <int D>
-  std::vector<detail::KinematicRecord<D>>& kinematic_records() {
-    if constexpr (D == 3)
-      return kinematic3_;
-    else
-      return kinematic2_;
-  }
-  template <int D>
-  std::vector<detail::ForceRecord<D>>& force_records() {
-    if constexpr (D == 3)
-      return force3_;
-    else
-      return force2_;
-  }
+  // nbr_upper_[i]); the pair passes (solver/pair/pair_loop.hpp) rely on it.
+  std::vector<std::uint32_t> nbr_upper_;
+  // The pairs the gradient pass found inside the kernel support (the force pass of the same
+  // step reuses them) and the passes' work arrays.
+  pair::PairLists pair_lists_;
   std::vector<double> a_old_[3];
   // permute()'s work arrays, one per element type of the particle fields.
   std::tuple<std::vector<double>, std::vector<std::int32_t>, std::vector<std::uint8_t>,
