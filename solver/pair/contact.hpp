@@ -15,7 +15,8 @@
 namespace sphield::solver::pair {
 
 /// A particle's contact pressure term -max(p, 0) ring_scale / rho^2 (ring_scale: 1, or
-/// axisymmetric 1 / (2 pi r_eff)).
+/// axisymmetric 1 / (2 pi r_eff) with r_eff = ring_radius(|r|, h0), the same for the particle
+/// and its mirror ghost).
 SPHIELD_PAIR_KERNEL double contact_pressure(double pressure, double density, double ring_scale) {
   const double pc = -std::max(pressure, 0.0);
   return pc * ring_scale / (density * density);
@@ -28,16 +29,15 @@ SPHIELD_PAIR_KERNEL void contact_pair(const ForceRecord<D>& a, const ForceRecord
                                       const PairKinematics<D>& k, double visc, double visc_work,
                                       ForceSums<D>& sp, ForceSums<D>& sq) {
   const double* grad = k.grad;
-  const double sp_c = a.contact_pressure_self + b.contact_pressure;
-  const double sq_c = b.contact_pressure_self + a.contact_pressure;
+  const double c = a.contact_pressure + b.contact_pressure;
   double dvg = 0;
   for (int d = 0; d < D; ++d) {
-    sp.acc[d] += b.mass * (-visc * grad[d] + sp_c * grad[d]);
-    sq.acc[d] += a.mass * (visc * grad[d] - sq_c * grad[d]);
+    sp.acc[d] += b.mass * (-visc * grad[d] + c * grad[d]);
+    sq.acc[d] += a.mass * (visc * grad[d] - c * grad[d]);
     dvg += k.dv[d] * grad[d];
   }
-  sp.de += b.mass * (visc_work - a.contact_pressure_self * dvg);
-  sq.de += a.mass * (visc_work - b.contact_pressure_self * dvg);
+  sp.de += b.mass * (visc_work - a.contact_pressure * dvg);
+  sq.de += a.mass * (visc_work - b.contact_pressure * dvg);
 }
 
 }  // namespace sphield::solver::pair

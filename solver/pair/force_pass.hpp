@@ -79,16 +79,12 @@ void force_pass(const PassInput& in, PairLists& lists, const ForceOutput& out) {
         has_r = has_r || fields.R[c][j] != 0.0;
       }
     r.has_artificial_stress = has_r ? 1 : 0;
-    // What j contributes to a contact pair: its compressive pressure only, ring-scaled.
-    double axi_scale = 1.0;
+    // Its contact pressure term, with the ring radius its own terms use (mirror ghosts: their
+    // source's), so that a contact pair's forces cancel.
+    double ring_scale = 1.0;
     if constexpr (Axi)
-      axi_scale = 1.0 / (two_pi * std::max(std::abs(fields.x[0][j]), 0.25 * fields.h[j] / 1.3));
-    r.contact_pressure = contact_pressure(fields.pressure[j], fields.density[j], axi_scale);
-    // Its own term of a contact pair (real particles: ring radius from r and h0).
-    double axi_self = 1.0;
-    if constexpr (Axi)
-      axi_self = j < n ? 1.0 / (two_pi * ring_radius(fields.x[0][j], fields.h0[j])) : 0.0;
-    r.contact_pressure_self = contact_pressure(fields.pressure[j], fields.density[j], axi_self);
+      ring_scale = 1.0 / (two_pi * ring_radius(std::abs(fields.x[0][j]), fields.h0[j]));
+    r.contact_pressure = contact_pressure(fields.pressure[j], fields.density[j], ring_scale);
     r.body = fields.body[j];
   }
   auto& sums_store = lists.force_sums<D>();

@@ -1,6 +1,7 @@
 #pragma once
-// The temperature gradient and heat conduction between particles (the metals' eqs 6-7 need
-// |grad T|^2 and the conductive heating; solver.heat_conduction).
+// The temperature gradient and heat conduction between particles (the metals' eq 6 needs
+// |grad T|^2 and the conductive heating -div q, q = -kappa grad T (eq 7);
+// solver.heat_conduction).
 //
 //   grad T_i = sum_j V_j (T_j - T_i) grad_i W_ij        (the particle approximation, eq (20),
 //                                                        of a gradient)
@@ -42,6 +43,7 @@ SPHIELD_PAIR_KERNEL void heat_conduction_pair(const KinematicRecord<D>& a,
   }
   const double kp = tp.conductivity, kq = tq.conductivity;
   if (kp > 0 && kq > 0) {
+    // eq (7): -div q with q = -kappa grad T, in the pairwise (Cleary-Monaghan) form.
     const double kij = 4.0 * kp * kq / (kp + kq);
     double w = kij * (tp.temperature - tq.temperature) * g.f * g.r2 /
                ((g.r2 + 0.01 * g.hij * g.hij) * tp.density * tq.density);

@@ -43,7 +43,8 @@ SPHIELD_PAIR_KERNEL bool kernel_factors(const Kernel& kernel, double inv_q0, boo
   const double inv_h = r * inv_hr, q = r * inv_h;
   double hpow = inv_h;
   for (int d = 0; d < D; ++d) hpow *= inv_h;
-  g.f = kernel.sigma() * hpow * kernel.shape_derivative(q) * (g.hij * inv_hr);  // grad = f * dx
+  // grad = f dx; eq (18): sigma_d normalises W to unit integral (Kernel::normalisation).
+  g.f = kernel.sigma() * hpow * kernel.shape_derivative(q) * (g.hij * inv_hr);
   g.fn = 0;
   if (artificial_stress) {
     const double w = kernel.shape(q) * inv_q0;
@@ -73,7 +74,7 @@ SPHIELD_PAIR_KERNEL void kernel_factor_batch(double sigma, double inv_q0,
       r2 += dd * dd;
     }
     const double hij = 0.5 * (me.h + b.h);
-    // As kernel_factors (a NaN distance stays in, and is caught by the health check).
+    // eq (17) as kernel_factors (a NaN distance stays in, and is caught by the health check).
     const bool inside = !(r2 >= 4.0 * hij * hij) & (r2 != 0.0);
     const double r = std::sqrt(inside ? r2 : hij * hij);
     const double inv_hr = 1.0 / (hij * r);

@@ -139,7 +139,7 @@ SPHIELD_PAIR_KERNEL void corrected_momentum_energy_pair(
         r_force += rs * grad[m];
         r_work += rs * dv[i] * grad[m];
       }
-    sp.acc[i] += wpp * s + wpq * t + mq * (r_force - visc * grad[i]);
+    sp.acc[i] += wpp * s + wpq * t + mq * (r_force - visc * grad[i]);  // eq (22), corrected
     sq.acc[i] -= wqq * t + wqp * s + mp * (r_force - visc * grad[i]);
   }
   // de: sigma_p : L_p / rho_p over the pair (the mirror for q), viscosity and R work.

@@ -20,7 +20,7 @@
 namespace sphield::solver::pair {
 
 /// The particle store as the passes read it: SoA arrays, real particles [0, n) then ghosts
-/// [n, n_total) (mirror or periodic images of ghost_source[g - n]).
+/// [n, n_total) (mirror or periodic images of real particles, solver/ghosts.hpp).
 struct Fields {
   std::size_t n = 0;
   std::size_t n_total = 0;
@@ -37,8 +37,7 @@ struct Fields {
   const double* P[6] = {};  // sigma~ / rho~^2 (xx yy zz xy xz yz)
   const double* R[6] = {};  // artificial stress
   const std::int32_t* body = nullptr;
-  const double* h0 = nullptr;  // real particles
-  const std::uint32_t* ghost_source = nullptr;
+  const double* h0 = nullptr;            // initial smoothing length (ghosts: their source's)
   const MaterialPoint* state = nullptr;  // real particles (the hoop stress)
   const Mat3* correction = nullptr;      // force_correction: C_i, real + ghosts; else null
 };

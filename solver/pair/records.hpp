@@ -42,7 +42,6 @@ struct ForceRecord {
   double P[sym_components<D>];
   double R[sym_components<D>];
   double contact_pressure;
-  double contact_pressure_self;
   std::int32_t body;
   std::int32_t has_artificial_stress;  // R != 0 (a pair with R_i = R_j = 0 skips the term)
 };

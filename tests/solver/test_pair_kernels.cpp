@@ -1,6 +1,7 @@
 // The per-pair kernels of the pair passes (solver/pair/*.hpp) on a handful of particles: what
 // each promises (equal and opposite forces, energy partners, no force in a uniform state, no
-// viscosity for receding pairs, conduction that conserves energy, compressive-only contact).
+// viscosity for receding pairs, conduction that conserves energy, compressive-only contact),
+// and the axisymmetric axis floor of the contact terms in a run.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -52,7 +53,6 @@ pair::ForceRecord<D> random_force_record(std::mt19937& rng, const double (&x)[D]
   }
   r.has_artificial_stress = 1;
   r.contact_pressure = -10.0 * (1.5 + u(rng));
-  r.contact_pressure_self = r.contact_pressure;
   r.body = body;
   return r;
 }
@@ -355,8 +355,8 @@ TEST_CASE("contact: compressive pressure only, pushing the bodies apart", "[unit
   b.body = 1;
   const double f = -1e9;
   for (const double p : {-1e8, 1e8}) {
-    a.contact_pressure = a.contact_pressure_self = pair::contact_pressure(p, a.density, 1.0);
-    b.contact_pressure = b.contact_pressure_self = pair::contact_pressure(p, b.density, 1.0);
+    a.contact_pressure = pair::contact_pressure(p, a.density, 1.0);
+    b.contact_pressure = pair::contact_pressure(p, b.density, 1.0);
     const auto k = pair::pair_kinematics(a, b, f);
     pair::ForceSums<2> sa{}, sb{};
     pair::contact_pair(a, b, k, 0.0, 0.0, sa, sb);
@@ -369,5 +369,33 @@ TEST_CASE("contact: compressive pressure only, pushing the bodies apart", "[unit
       CHECK(a.mass * sa.acc[1] + b.mass * sb.acc[1] == Approx(0).margin(1e-14 * sa.acc[1]));
     }
     CHECK(sa.acc[0] == 0.0);  // no shear
+  }
+}
+
+TEST_CASE("axisymmetric contact at the axis keeps axial momentum for any smoothing-length factor",
+          "[unit][pair][axisymmetric]") {
+  // A projectile column whose first ring sits at r = 0.2 dx, below the ring-radius floor
+  // h0 / 4, strikes a plate at 1 km/s. Each particle's contact term must use the same floor as
+  // a partner and as itself (and its mirror ghost the same as it), or the pair's axial forces
+  // do not cancel. Smoothing-length factors 1.3 and 2.0 (h = factor x spacing).
+  using sphield::core::Dimension;
+  const auto mats = sphield::test::write_test_materials(sphield::test::temp_dir("axisfloor"));
+  for (const double factor : {1.3, 2.0}) {
+    const double dx = 1e-4;
+    auto c = sphield::test::make_case(Dimension::axisymmetric, dx, 1.0,
+                                      {{"projectile", "Al6061-T6"}, {"plate", "Al6061-T6"}}, mats);
+    c.smoothing_length_factor = factor;
+    auto ps = sphield::test::empty_set(Dimension::axisymmetric, {"projectile", "plate"}, dx);
+    auto all = [](double, double) { return true; };
+    sphield::test::add_block(ps, -0.3 * dx, 3 * dx, 0.0, 3 * dx, dx, 2700, 0, {0, -1000, 0}, all,
+                             true);
+    sphield::test::add_block(ps, 0.0, 8 * dx, -4 * dx, 0.0, dx, 2700, 1, {0, 0, 0}, all, true);
+    for (auto& h : ps.smoothing_length) h = factor * dx;
+    sphield::solver::Simulation sim(c, ps);
+    const double p0 = sim.momentum()(1);
+    for (int s = 0; s < 30; ++s) sim.step();
+    REQUIRE_FALSE(sim.health().has_value());
+    INFO("smoothing_length_factor " << factor);
+    CHECK(std::abs(sim.momentum()(1) - p0) < 1e-12 * std::abs(p0));
   }
 }
