@@ -15,9 +15,12 @@ add_library(sphield_solver
   pair/passes_baseline.cpp
   pair/passes_avx2_fma.cpp
   detail/checkpoint_io.cpp
+  detail/positive_part.cpp
   ghosts.cpp
   particle_fields.cpp
   simulation.cpp
+  simulation_boundaries.cpp
+  simulation_diagnostics.cpp
   run_output.cpp
 )
 add_library(sphield::solver ALIAS sphield_solver)

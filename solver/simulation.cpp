@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -43,45 +42,6 @@ double model_shear_modulus(const Material& m) {
 }
 
 }  // namespace
-
-// See solver/detail/positive_part.hpp.
-Mat3 positive_part(const Mat3& s, int dim) {
-  Mat3 out = Mat3::Zero();
-  if (dim == 2) {
-    const double a = s(0, 0), b = s(1, 1), c = s(0, 1);
-    // Compressed material (most of an impact): both eigenvalues <= 0 (trace <= 0, det >= 0),
-    // decided without the square root.
-    if (a + b <= 0 && a * b - c * c >= 0) return out;
-    const double mean = 0.5 * (a + b), half_diff = 0.5 * (a - b);
-    const double rad = std::sqrt(half_diff * half_diff + c * c);
-    const double l1 = mean + rad, l2 = mean - rad;
-    if (l2 >= 0) {  // both non-negative: the tensor itself
-      out.topLeftCorner<2, 2>() = s.topLeftCorner<2, 2>();
-      return out;
-    }
-    if (l1 <= 0) return out;
-    // Only l1 > 0: l1 n n^T with n the unit eigenvector of l1 (rad > 0 here since l1 > l2).
-    const double n00 = (a - l2) / (l1 - l2), n11 = (b - l2) / (l1 - l2), n01 = c / (l1 - l2);
-    out(0, 0) = l1 * n00;
-    out(1, 1) = l1 * n11;
-    out(0, 1) = out(1, 0) = l1 * n01;
-    return out;
-  }
-  // Negative semi-definite (every principal minor of -s >= 0): nothing positive, no eigensolver.
-  const double m01 = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1),
-               m02 = s(0, 0) * s(2, 2) - s(0, 2) * s(0, 2);
-  const double m12 = s(1, 1) * s(2, 2) - s(1, 2) * s(1, 2);
-  if (s(0, 0) <= 0 && s(1, 1) <= 0 && s(2, 2) <= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 &&
-      s.determinant() <= 0)
-    return out;
-  Eigen::SelfAdjointEigenSolver<Mat3> es;
-  es.computeDirect(s);
-  for (int k = 0; k < 3; ++k) {
-    if (es.eigenvalues()(k) > 0)
-      out += es.eigenvalues()(k) * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
-  }
-  return out;
-}
 
 Simulation::Simulation(const core::Case& c, const core::ParticleSet& layout) : case_(c) {
   layout.check_consistent();
@@ -545,127 +505,6 @@ double Simulation::step(double limit) {
   ++step_;
   compute_dt();
   return dt;
-}
-
-void Simulation::set_periodic_x(double lo, double hi) {
-  if (case_.dimension != core::Dimension::planar)
-    throw std::invalid_argument("periodic x needs a planar run");
-  ghosts_.set_periodic_x(lo, hi);
-  compute_initial_rates();
-}
-
-void Simulation::fix_particles(const std::vector<std::int32_t>& layout_ids,
-                               const std::vector<std::int32_t>& mirror_of) {
-  if (!mirror_of.empty() && mirror_of.size() != layout_ids.size())
-    throw std::invalid_argument("fix_particles: mirror_of must name one source per fixed particle");
-  fixed_.assign(n_, 0);
-  std::vector<std::uint8_t> by_id(n_, 0);
-  for (auto id : layout_ids) by_id.at(static_cast<std::size_t>(id)) = 1;
-  for (std::size_t i = 0; i < n_; ++i) fixed_[i] = by_id[static_cast<std::size_t>(id_[i])];
-  fixed_mirror_by_id_.clear();
-  if (!mirror_of.empty()) {
-    fixed_mirror_by_id_.assign(n_, -1);
-    for (std::size_t k = 0; k < layout_ids.size(); ++k) {
-      if (mirror_of[k] >= static_cast<std::int32_t>(n_))
-        throw std::invalid_argument("fix_particles: mirror source out of range");
-      fixed_mirror_by_id_.at(static_cast<std::size_t>(layout_ids[k])) = mirror_of[k];
-    }
-    apply_fixed();
-    compute_initial_rates();  // the rates with the clamp's image velocities
-  }
-  apply_fixed();
-}
-
-void Simulation::apply_mirror_velocities() {
-  if (fixed_mirror_by_id_.empty()) return;
-  std::vector<std::uint32_t> index_of_id(n_);
-  for (std::size_t i = 0; i < n_; ++i)
-    index_of_id[static_cast<std::size_t>(id_[i])] = static_cast<std::uint32_t>(i);
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (!fixed_[i]) continue;
-    const std::int32_t src = fixed_mirror_by_id_[static_cast<std::size_t>(id_[i])];
-    if (src < 0) continue;
-    const std::size_t j = index_of_id[static_cast<std::size_t>(src)];
-    for (int d = 0; d < 3; ++d) v_[d][i] = -v_[d][j];
-  }
-}
-
-void Simulation::apply_fixed() {
-  if (fixed_.empty()) return;
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (!fixed_[i]) continue;
-    for (int d = 0; d < 3; ++d) {
-      v_[d][i] = 0;
-      a_[d][i] = 0;
-    }
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Diagnostics
-
-EnergyBudget Simulation::energy() const {
-  EnergyBudget eb;
-  for (std::size_t i = 0; i < n_; ++i) {
-    double v2 = 0;
-    for (int d = 0; d < dim_; ++d) v2 += v_[d][i] * v_[d][i];
-    eb.kinetic += 0.5 * m_[i] * v2;
-    eb.internal += m_[i] * e_[i];
-  }
-  return eb;
-}
-
-Vec3 Simulation::momentum() const {
-  Vec3 p = Vec3::Zero();
-  for (std::size_t i = 0; i < n_; ++i)
-    for (int d = 0; d < dim_; ++d) p(d) += m_[i] * v_[d][i];
-  return p;
-}
-
-std::optional<std::string> Simulation::health() const {
-  for (std::size_t i = 0; i < n_; ++i) {
-    bool bad = !std::isfinite(e_[i]) || !std::isfinite(rho_[i]);
-    for (int d = 0; d < dim_; ++d)
-      bad = bad || !std::isfinite(x_[d][i]) || !std::isfinite(v_[d][i]);
-    const auto& body = layout_meta_.body_names[static_cast<std::size_t>(body_[i])];
-    if (bad) {
-      return fmt::format(
-          "non-finite state at particle {} (body {}) at t = {:.4g} s, step {}: position ({:.4g}, "
-          "{:.4g}) m, "
-          "velocity ({:.4g}, {:.4g}) m/s, density {:.4g} kg/m^3, e {:.4g} J/kg, pressure {:.4g} "
-          "Pa, h {:.3g} m{}",
-          id_[i], body, time_, step_, x_[0][i], x_[1][i], v_[0][i], v_[1][i], rho_[i], e_[i], p_[i],
-          h_[i], state_[i].failed ? ", failed" : "");
-    }
-    if (!(rho_[i] > 0))
-      return fmt::format("non-positive density {:.4g} at particle {} (body {}) at t = {:.4g} s",
-                         rho_[i], id_[i], body, time_);
-  }
-  if (!(dt_ >= case_.solver.min_dt_s)) {
-    // Name the particle that limits the step: what collapsed there (h, signal speed, a).
-    std::size_t worst = 0;
-    double worst_dt = 1e300;
-    for (std::size_t i = 0; i < n_; ++i) {
-      const double dti = particle_dt(i);
-      if (dti < worst_dt) {
-        worst_dt = dti;
-        worst = i;
-      }
-    }
-    const auto& body = layout_meta_.body_names[static_cast<std::size_t>(body_[worst])];
-    double amag2 = 0;
-    for (int d = 0; d < dim_; ++d) amag2 += a_[d][worst] * a_[d][worst];
-    return fmt::format(
-        "time step collapsed to {:.3g} s (< solver.min_dt {:.3g} s) at t = {:.4g} s, step {}; "
-        "limited by "
-        "particle {} (body {}) at ({:.4g}, {:.4g}) m: h {:.3g} m, signal speed {:.3g} m/s, |a| "
-        "{:.3g} m/s^2, "
-        "density {:.4g} kg/m^3, pressure {:.3g} Pa, sound speed {:.3g} m/s, e {:.3g} J/kg{}",
-        dt_, case_.solver.min_dt_s, time_, step_, id_[worst], body, x_[0][worst], x_[1][worst],
-        h_[worst], vsig_[worst], std::sqrt(amag2), rho_[worst], p_[worst], cs_[worst], e_[worst],
-        state_[worst].failed ? ", failed" : "");
-  }
-  return std::nullopt;
 }
 
 core::ParticleSet Simulation::snapshot() const { return ParticleFields::snapshot(*this); }
