@@ -17,6 +17,7 @@ add_library(sphield_core
   cli_main.cpp
   atomic_file.cpp
   particle_file.cpp
+  particle_file_write.cpp
   layout_fingerprint.cpp
   material_density.cpp
 )

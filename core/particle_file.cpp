@@ -1,10 +1,6 @@
-// HDF5 particle files through the HDF5 C API, with RAII handles (schema in particle_file.hpp and
-// geometry/README.md). HDF5's automatic error printing is switched off: failures become one-line
-// exceptions that name the file and carry HDF5's innermost message.
-// Writing builds the file in memory (HDF5's core driver, no backing store) and hands the image to
-// write_file_atomically(): HDF5 never writes to the disk itself, so a full disk is one IoError
-// and never a half-closed HDF5 file (which crashed the library at exit). Reading validates every
-// dataset and attribute it takes (types, shapes, finite and positive values, ids in range).
+// Reading the HDF5 particle files (schema in particle_file.hpp and geometry/README.md). Reading
+// validates every dataset and attribute it takes (types, shapes, finite and positive values, ids
+// in range); failures are one-line InputErrors naming the file (core/detail/hdf5_support.hpp).
 #include "core/particle_file.hpp"
 
 #include <fmt/format.h>
@@ -19,227 +15,14 @@
 #include <utility>
 #include <vector>
 
-#include "core/atomic_file.hpp"
+#include "core/detail/hdf5_support.hpp"
 #include "core/input_error.hpp"
 
 namespace sphield::core {
 
+using namespace detail;
+
 namespace {
-
-// ---- RAII -------------------------------------------------------------------------------------
-
-/// Owns one HDF5 identifier and closes it with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer close) : id_(id), close_(close) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = std::exchange(o.id_, H5I_INVALID_HID);
-      close_ = o.close_;
-    }
-    return *this;
-  }
-  ~Handle() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_ != nullptr) close_(id_);
-    id_ = H5I_INVALID_HID;
-  }
-  [[nodiscard]] hid_t get() const { return id_; }
-  [[nodiscard]] bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer close_ = nullptr;
-};
-
-/// Switches HDF5's error printing off once per process.
-void silence_hdf5() {
-  static const bool silenced = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)silenced;
-}
-
-/// HDF5's innermost error description on the current stack ("" if none).
-std::string hdf5_error_text() {
-  std::string text;
-  H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned n, const H5E_error2_t* err, void* data) -> herr_t {
-        if (n == 0 && err != nullptr && err->desc != nullptr) {
-          *static_cast<std::string*>(data) = err->desc;
-        }
-        return 0;
-      },
-      &text);
-  H5Eclear2(H5E_DEFAULT);
-  return text;
-}
-
-/// Reader-side failures: InputError "FILE: what".
-[[noreturn]] void fail_read(const std::filesystem::path& file, const std::string& what) {
-  const std::string detail = hdf5_error_text();
-  throw InputError(input_error_text(file.string(), 0, "", "",
-                                    detail.empty() ? what : what + " (" + detail + ")"));
-}
-
-/// Writer-side failures: std::runtime_error "FILE: what".
-[[noreturn]] void fail_write(const std::filesystem::path& file, const std::string& what) {
-  const std::string detail = hdf5_error_text();
-  throw std::runtime_error(file.string() + ": " + what +
-                           (detail.empty() ? "" : " (" + detail + ")"));
-}
-
-Handle checked(hid_t id, Handle::Closer close, const std::filesystem::path& file,
-               const std::string& what, bool reading) {
-  if (id < 0) {
-    if (reading) fail_read(file, what);
-    fail_write(file, what);
-  }
-  return {id, close};
-}
-
-Handle vlen_string_type() {
-  Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-  if (!t.valid() || H5Tset_size(t.get(), H5T_VARIABLE) < 0 ||
-      H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0) {
-    throw std::runtime_error("HDF5: cannot make a string type (" + hdf5_error_text() + ")");
-  }
-  return t;
-}
-
-// ---- writing ----------------------------------------------------------------------------------
-
-class Writer {
- public:
-  Writer(const std::filesystem::path& target, hid_t file, int deflate_level)
-      : target_(target), file_(file), deflate_level_(deflate_level) {}
-
-  template <class T>
-  void attribute(hid_t owner, const char* name, hid_t mem_type, hid_t file_type, const T& value) {
-    Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, target_, "dataspace", false);
-    Handle attr = checked(H5Acreate2(owner, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                          H5Aclose, target_, std::string("cannot create attribute ") + name, false);
-    if (H5Awrite(attr.get(), mem_type, &value) < 0) {
-      fail_write(target_, std::string("cannot write attribute ") + name);
-    }
-  }
-
-  void string_attribute(hid_t owner, const char* name, const std::string& value) {
-    const char* p = value.c_str();
-    Handle type = vlen_string_type();
-    attribute(owner, name, type.get(), type.get(), p);
-  }
-
-  void string_array_attribute(hid_t owner, const char* name, const std::vector<std::string>& v) {
-    std::vector<const char*> ptrs;
-    ptrs.reserve(v.size());
-    for (const auto& s : v) ptrs.push_back(s.c_str());
-    const hsize_t dims[1] = {static_cast<hsize_t>(v.size())};
-    Handle space =
-        checked(H5Screate_simple(1, dims, nullptr), H5Sclose, target_, "dataspace", false);
-    Handle type = vlen_string_type();
-    Handle attr =
-        checked(H5Acreate2(owner, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                H5Aclose, target_, std::string("cannot create attribute ") + name, false);
-    if (!ptrs.empty() && H5Awrite(attr.get(), type.get(), ptrs.data()) < 0) {
-      fail_write(target_, std::string("cannot write attribute ") + name);
-    }
-  }
-
-  /// One dataset of rows x columns (columns 0: a 1-D dataset), chunked and deflated when large.
-  void dataset(hid_t group, const std::string& name, hid_t mem_type, hid_t file_type,
-               const void* data, std::size_t rows, std::size_t columns, const char* unit) {
-    const int rank = columns == 0 ? 1 : 2;
-    const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
-    Handle space =
-        checked(H5Screate_simple(rank, dims, nullptr), H5Sclose, target_, "dataspace", false);
-    Handle plist =
-        checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, target_, "property list", false);
-    constexpr std::size_t chunk_rows = 65536;
-    if (rows >= 1024 && deflate_level_ > 0) {
-      const hsize_t chunk[2] = {static_cast<hsize_t>(std::min(rows, chunk_rows)),
-                                static_cast<hsize_t>(columns)};
-      bool ok = H5Pset_chunk(plist.get(), rank, chunk) >= 0;
-      if (ok && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-        if (H5Zfilter_avail(H5Z_FILTER_SHUFFLE) > 0) ok = H5Pset_shuffle(plist.get()) >= 0;
-        ok = ok && H5Pset_deflate(plist.get(), static_cast<unsigned>(deflate_level_)) >= 0;
-      }
-      if (!ok) fail_write(target_, "cannot set up compression of /particles/" + name);
-    }
-    Handle set = checked(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                    plist.get(), H5P_DEFAULT),
-                         H5Dclose, target_, "cannot create dataset /particles/" + name, false);
-    if (rows > 0 && H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-      fail_write(target_, "cannot write dataset /particles/" + name);
-    }
-    if (unit != nullptr) string_attribute(set.get(), "unit", unit);
-  }
-
-  [[nodiscard]] hid_t file() const { return file_; }
-
- private:
-  const std::filesystem::path& target_;
-  hid_t file_;
-  int deflate_level_;
-};
-
-void write_contents(const std::filesystem::path& target, hid_t file, const ParticleSet& p,
-                    const ParticleFileOptions& options) {
-  Writer w(target, file, options.deflate_level);
-  const std::size_t n = p.size();
-  const std::int32_t version = options.schema_version;
-  w.attribute(file, "schema_version", H5T_NATIVE_INT32, H5T_STD_I32LE, version);
-  w.attribute(file, "time_s", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, p.time_s);
-  w.string_attribute(file, "dimension", to_string(p.dimension));
-  w.attribute(file, "spacing_m", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, p.spacing_m);
-  w.string_attribute(file, "case_toml", p.case_toml);
-  w.string_array_attribute(file, "body_names", p.body_names);
-  w.string_array_attribute(file, "material_names", p.material_names);
-  const std::uint64_t count = n;
-  w.attribute(file, "particle_count", H5T_NATIVE_UINT64, H5T_STD_U64LE, count);
-  for (const auto& [name, text] : options.root_text) w.string_attribute(file, name.c_str(), text);
-
-  Handle group = checked(H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                         H5Gclose, target, "cannot create group /particles", false);
-  const hid_t g = group.get();
-  const auto dbl = [&](const std::string& name, const std::vector<double>& v, const char* unit) {
-    w.dataset(g, name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, v.data(), n, 0, unit);
-  };
-  w.dataset(g, "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, p.position.data(), n, 3, "m");
-  w.dataset(g, "velocity", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, p.velocity.data(), n, 3, "m/s");
-  dbl("mass", p.mass, "kg");
-  dbl("volume", p.volume, "m^3");
-  dbl("smoothing_length", p.smoothing_length, "m");
-  dbl("density", p.density, "kg/m^3");
-  dbl("pressure", p.pressure, "Pa");
-  w.dataset(g, "material", H5T_NATIVE_INT32, H5T_STD_I32LE, p.material.data(), n, 0, nullptr);
-  w.dataset(g, "body", H5T_NATIVE_INT32, H5T_STD_I32LE, p.body.data(), n, 0, nullptr);
-  for (const auto& [name, values] : p.scalars) dbl(name, values, nullptr);
-  for (const auto& [name, values] : p.tensors) {
-    w.dataset(g, name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, values.data(), n, 6, nullptr);
-  }
-}
-
-// ---- reading ----------------------------------------------------------------------------------
-
-/// The root attributes of the base schema; any other root string attribute is optional text.
-bool is_schema_attribute(const std::string& name) {
-  static const char* const schema[] = {"schema_version", "time_s",        "dimension",
-                                       "spacing_m",      "case_toml",     "body_names",
-                                       "material_names", "particle_count"};
-  for (const char* s : schema) {
-    if (name == s) return true;
-  }
-  return false;
-}
 
 /// What a dataset's values must satisfy.
 enum class Rule { finite, positive };
@@ -466,69 +249,15 @@ void check_ids(const std::filesystem::path& file, const char* field, const char*
 
 }  // namespace
 
-void write_particle_file(const std::filesystem::path& file, const ParticleSet& particles) {
-  write_particle_file(file, particles, ParticleFileOptions{});
-}
-
-void write_particle_file(const std::filesystem::path& file, const ParticleSet& particles,
-                         const ParticleFileOptions& options) {
-  silence_hdf5();
-  if (options.deflate_level < 0 || options.deflate_level > 9) {
-    throw std::invalid_argument("write_particle_file: deflate_level must be in 0..9");
-  }
-  for (const auto& [name, text] : options.root_text) {
-    if (is_schema_attribute(name) || name.empty()) {
-      throw std::invalid_argument("write_particle_file: root_text may not use the name '" + name +
-                                  "'");
-    }
-  }
-  particles.check_consistent();
-  std::string image;
-  {
-    Handle access = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, file, "property list", false);
-    // The in-memory file grows in steps of this size: about the uncompressed data, so that a
-    // large file is allocated once rather than copied at every step.
-    const std::size_t doubles_per_particle =
-        3 + 3 + 5 + 1 + particles.scalars.size() + 6 * particles.tensors.size();
-    const std::size_t grow_bytes = (std::size_t{1} << 20) +
-                                   8 * doubles_per_particle * particles.size() +
-                                   particles.case_toml.size();
-    if (H5Pset_fapl_core(access.get(), grow_bytes, 0) < 0) fail_write(file, "no in-memory driver");
-    Handle f = checked(H5Fcreate(file.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()),
-                       H5Fclose, file, "cannot create the file in memory", false);
-    write_contents(file, f.get(), particles, options);
-    if (H5Fflush(f.get(), H5F_SCOPE_GLOBAL) < 0) fail_write(file, "cannot flush");
-    const ssize_t size = H5Fget_file_image(f.get(), nullptr, 0);
-    if (size <= 0) fail_write(file, "cannot take the file image");
-    image.resize(static_cast<std::size_t>(size));
-    if (H5Fget_file_image(f.get(), image.data(), image.size()) != size) {
-      fail_write(file, "cannot take the file image");
-    }
-  }
-  write_file_atomically(file, image);
-}
-
 ParticleSet read_particle_file(const std::filesystem::path& file) {
   return read_particle_file(file, nullptr);
 }
 
-ParticleSet read_particle_file(const std::filesystem::path& file,
-                               std::map<std::string, std::string>* root_text) {
-  silence_hdf5();
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) fail_read(file, "no such particle file");
-  if (!std::filesystem::is_regular_file(file, ec)) fail_read(file, "not a regular file");
-  const auto file_bytes = std::filesystem::file_size(file, ec);
-  if (ec) fail_read(file, "cannot read the file size");
-  if (H5Fis_hdf5(file.string().c_str()) <= 0) {
-    H5Eclear2(H5E_DEFAULT);
-    throw InputError(input_error_text(file.string(), 0, "", "", "not an HDF5 file"));
-  }
-  Handle f = checked(H5Fopen(file.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, file,
-                     "cannot open HDF5 file", true);
-  Reader r(file, f.get());
+namespace {
 
-  ParticleSet p;
+/// The root attributes: schema version, time, dimension, spacing, case text, names.
+void read_root_attributes(const std::filesystem::path& file, const Reader& r, ParticleSet& p,
+                          std::map<std::string, std::string>* root_text) {
   const auto version =
       r.scalar_attribute<std::int32_t>("schema_version", H5T_NATIVE_INT32, H5T_INTEGER);
   if (version != particle_schema_version) {
@@ -549,12 +278,12 @@ ParticleSet read_particle_file(const std::filesystem::path& file,
   p.body_names = r.strings_attribute("body_names");
   p.material_names = r.strings_attribute("material_names");
   if (root_text != nullptr) *root_text = r.optional_text();
+}
 
-  if (H5Lexists(f.get(), "particles", H5P_DEFAULT) <= 0)
-    fail_read(file, "missing group /particles");
-  Handle group = checked(H5Gopen2(f.get(), "particles", H5P_DEFAULT), H5Gclose, file,
-                         "cannot open group /particles", true);
-  const hid_t g = group.get();
+/// The particle count: the length of /particles/mass, which must agree with the root's
+/// particle_count and fit in a file of file_bytes.
+std::size_t particle_count(const std::filesystem::path& file, const Reader& r, hid_t g,
+                           std::uintmax_t file_bytes) {
   if (H5Lexists(g, "mass", H5P_DEFAULT) <= 0) fail_read(file, "missing dataset /particles/mass");
   const auto mass_shape = r.shape(g, "mass");
   if (mass_shape.size() != 1) fail_read(file, "dataset /particles/mass is not one-dimensional");
@@ -575,7 +304,11 @@ ParticleSet read_particle_file(const std::filesystem::path& file,
                            fmt::format("differs from /particles/mass's {} entries", n)));
     }
   }
-  p.resize(n);
+  return n;
+}
+
+/// The base datasets of /particles, checked (finite; mass, volume, h, density positive).
+void read_base_fields(const Reader& r, hid_t g, std::size_t n, ParticleSet& p) {
   r.dataset(g, "position", H5T_NATIVE_DOUBLE, p.position.data(), n, 3);
   r.check("position", flat(p.position), 3 * n, 3, Rule::finite);
   r.dataset(g, "velocity", H5T_NATIVE_DOUBLE, p.velocity.data(), n, 3);
@@ -591,7 +324,11 @@ ParticleSet read_particle_file(const std::filesystem::path& file,
   scalar("pressure", p.pressure, Rule::finite);
   r.dataset(g, "material", H5T_NATIVE_INT32, p.material.data(), n, 0);
   r.dataset(g, "body", H5T_NATIVE_INT32, p.body.data(), n, 0);
+}
 
+/// Every other dataset of /particles: a per-particle scalar [N] or tensor [N x 6], finite.
+void read_extra_fields(const std::filesystem::path& file, const Reader& r, hid_t g, std::size_t n,
+                       ParticleSet& p) {
   for (const std::string& name : group_members(file, g)) {
     if (is_base_field(name)) continue;
     const auto dims = r.shape(g, name);
@@ -611,7 +348,35 @@ ParticleSet read_particle_file(const std::filesystem::path& file,
                                   name, n, n));
     }
   }
+}
 
+}  // namespace
+
+ParticleSet read_particle_file(const std::filesystem::path& file,
+                               std::map<std::string, std::string>* root_text) {
+  silence_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) fail_read(file, "no such particle file");
+  if (!std::filesystem::is_regular_file(file, ec)) fail_read(file, "not a regular file");
+  const auto file_bytes = std::filesystem::file_size(file, ec);
+  if (ec) fail_read(file, "cannot read the file size");
+  if (H5Fis_hdf5(file.string().c_str()) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw InputError(input_error_text(file.string(), 0, "", "", "not an HDF5 file"));
+  }
+  Handle f = checked(H5Fopen(file.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, file,
+                     "cannot open HDF5 file", true);
+  const Reader r(file, f.get());
+  ParticleSet p;
+  read_root_attributes(file, r, p, root_text);
+  if (H5Lexists(f.get(), "particles", H5P_DEFAULT) <= 0)
+    fail_read(file, "missing group /particles");
+  Handle group = checked(H5Gopen2(f.get(), "particles", H5P_DEFAULT), H5Gclose, file,
+                         "cannot open group /particles", true);
+  const std::size_t n = particle_count(file, r, group.get(), file_bytes);
+  p.resize(n);
+  read_base_fields(r, group.get(), n, p);
+  read_extra_fields(file, r, group.get(), n, p);
   check_ids(file, "material", "material_names", p.material, p.material_names.size());
   check_ids(file, "body", "body_names", p.body, p.body_names.size());
   return p;

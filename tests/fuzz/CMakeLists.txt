@@ -20,6 +20,7 @@ add_library(sphield_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/core/material_density.cpp
   ${PROJECT_SOURCE_DIR}/core/atomic_file.cpp
   ${PROJECT_SOURCE_DIR}/core/particle_file.cpp
+  ${PROJECT_SOURCE_DIR}/core/particle_file_write.cpp
   ${PROJECT_SOURCE_DIR}/studies/ble.cpp
   ${PROJECT_SOURCE_DIR}/studies/ballistic_search.cpp
   ${PROJECT_SOURCE_DIR}/studies/process.cpp
