@@ -9,34 +9,29 @@ endif()
 set(sphield_fuzz_flags
   -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 
+# The readers' sources: all of core/ (taken from its library, so a new core file is included),
+# the study reader with what it calls, and the material models with their readers.
+get_target_property(sphield_fuzz_core_sources sphield_core SOURCES)
+list(TRANSFORM sphield_fuzz_core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
+file(GLOB sphield_fuzz_material_sources CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/solver/materials/*.cpp)
 add_library(sphield_fuzz_readers STATIC
-  ${PROJECT_SOURCE_DIR}/core/input_error.cpp
-  ${PROJECT_SOURCE_DIR}/core/install_paths.cpp
-  ${PROJECT_SOURCE_DIR}/core/units.cpp
-  ${PROJECT_SOURCE_DIR}/core/particle_set.cpp
-  ${PROJECT_SOURCE_DIR}/core/toml_reader.cpp
-  ${PROJECT_SOURCE_DIR}/core/case_reader.cpp
-  ${PROJECT_SOURCE_DIR}/core/lattice.cpp
-  ${PROJECT_SOURCE_DIR}/core/material_density.cpp
-  ${PROJECT_SOURCE_DIR}/core/atomic_file.cpp
-  ${PROJECT_SOURCE_DIR}/core/particle_file.cpp
-  ${PROJECT_SOURCE_DIR}/core/particle_file_write.cpp
+  ${sphield_fuzz_core_sources}
   ${PROJECT_SOURCE_DIR}/studies/ble.cpp
   ${PROJECT_SOURCE_DIR}/studies/ballistic_search.cpp
   ${PROJECT_SOURCE_DIR}/studies/process.cpp
   ${PROJECT_SOURCE_DIR}/studies/case_runner.cpp
+  ${PROJECT_SOURCE_DIR}/studies/study_keys.cpp
   ${PROJECT_SOURCE_DIR}/studies/study_file.cpp
-  ${PROJECT_SOURCE_DIR}/solver/materials/elastic_plastic.cpp
-  ${PROJECT_SOURCE_DIR}/solver/materials/metal_damage.cpp
-  ${PROJECT_SOURCE_DIR}/solver/materials/composite_damage.cpp
-  ${PROJECT_SOURCE_DIR}/solver/materials/material_library.cpp
+  ${sphield_fuzz_material_sources}
 )
 target_include_directories(sphield_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sphield_fuzz_readers PUBLIC
   SPHIELD_VERSION="${PROJECT_VERSION}" SPHIELD_GIT_REVISION="${SPHIELD_GIT_REVISION}")
 target_compile_options(sphield_fuzz_readers PRIVATE ${sphield_fuzz_flags} -fsanitize=fuzzer-no-link)
 target_link_libraries(sphield_fuzz_readers
-  PUBLIC tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5 Eigen3::Eigen nlohmann_json::nlohmann_json)
+  PUBLIC tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5 Eigen3::Eigen nlohmann_json::nlohmann_json
+         CLI11::CLI11)
 
 # sphield_fuzz_target(NAME SOURCE): one libFuzzer binary in bin/.
 function(sphield_fuzz_target NAME SOURCE)
