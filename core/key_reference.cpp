@@ -118,22 +118,8 @@ std::string section_tables(const KeyTable& keys, const ReferenceLayout& layout) 
 }
 
 std::string units_table() {
-  constexpr QuantityKind kinds[] = {QuantityKind::length,
-                                    QuantityKind::time,
-                                    QuantityKind::velocity,
-                                    QuantityKind::angle,
-                                    QuantityKind::density,
-                                    QuantityKind::pressure,
-                                    QuantityKind::temperature,
-                                    QuantityKind::specific_energy,
-                                    QuantityKind::specific_heat,
-                                    QuantityKind::conductivity,
-                                    QuantityKind::viscosity,
-                                    QuantityKind::inverse_time,
-                                    QuantityKind::inverse_pressure_time,
-                                    QuantityKind::inverse_temperature};
   std::string out = "| kind | SI unit | spellings accepted |\n| --- | --- | --- |\n";
-  for (const QuantityKind kind : kinds) {
+  for (const QuantityKind kind : dimensional_kinds()) {
     std::string spellings;
     for (const auto unit : allowed_units(kind)) {
       spellings += (spellings.empty() ? "" : ", ") + code(unit);

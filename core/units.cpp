@@ -121,6 +121,15 @@ constexpr std::array all_kinds{
     QuantityKind::dimensionless,
 };
 
+}  // namespace
+
+std::span<const QuantityKind> dimensional_kinds() {
+  static_assert(all_kinds.back() == QuantityKind::dimensionless);
+  return std::span<const QuantityKind>(all_kinds.data(), all_kinds.size() - 1);
+}
+
+namespace {
+
 std::span<const UnitDefinition> units_of(QuantityKind kind) {
   switch (kind) {
     case QuantityKind::length:

@@ -1,6 +1,7 @@
 #pragma once
 // Quantities with units. Every user-facing quantity is a string "<number> <unit>" ("2.5 mm",
 // "1.5 km/s", "30 deg"); parse_quantity() is the one place that turns them into SI.
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,6 +27,8 @@ enum class QuantityKind {
   dimensionless,          // plain number or "-"
 };
 
+/// Every kind with a unit, in declaration order (dimensionless excluded).
+[[nodiscard]] std::span<const QuantityKind> dimensional_kinds();
 [[nodiscard]] std::string_view to_string(QuantityKind kind);  // "length", "specific heat", ...
 /// The SI unit values are converted to ("m", "J/kg/K"; "" for dimensionless).
 [[nodiscard]] std::string_view si_unit(QuantityKind kind);
