@@ -1,10 +1,10 @@
 #include "core/build_info.hpp"
 
 #ifndef SPHIELD_VERSION
-#error "SPHIELD_VERSION must be defined by the build (geometry/CMakeLists.txt)"
+#error "SPHIELD_VERSION must be defined by the build (core/CMakeLists.txt)"
 #endif
 #ifndef SPHIELD_GIT_REVISION
-#error "SPHIELD_GIT_REVISION must be defined by the build (geometry/CMakeLists.txt)"
+#error "SPHIELD_GIT_REVISION must be defined by the build (core/CMakeLists.txt)"
 #endif
 
 namespace sphield::core {

@@ -1,8 +1,9 @@
 #pragma once
 // A case: the shield, the threat, the resolution and the solver/output settings, in SI.
-// Read from TOML by read_case() (core/case_reader.cpp), which declares every key once with
-// its unit kind, default and range (case_keys()), rejects unknown keys and applies --set
-// overrides through the same checks. Key names follow DESIGN.md's minimum case schema.
+// Read from TOML by read_case() (core/case_reader.cpp) through the keys declared once, with
+// their unit kind, default and range, in case_keys() (core/case_keys.cpp); it rejects unknown
+// keys and applies --set overrides through the same checks. The key names are a user contract
+// (docs/case-reference.md): extend, never rename.
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -2,7 +2,7 @@
 // The post-processor's outputs as text: post.json, fragments.csv and the summary table on
 // stdout. Pure functions of the analysis results (the files are written by run_directory).
 //
-// post.json (SI units, unit in the key name; the keys of DESIGN.md first):
+// post.json (SI units, unit in the key name; the keys of docs/outputs.md first):
 //   perforated        bool: the rear wall failed in the sense of the ballistic limit equations,
 //                     i.e. perforation OR detached spall (failure_mode != "none"); the study
 //                     driver brackets the critical diameter on it

@@ -1,6 +1,6 @@
 #pragma once
 // The shield's frame as the post-processor sees it: which body is which layer, where each
-// layer's faces were before the impact, and the coordinate conventions of DESIGN.md.
+// layer's faces were before the impact, and the coordinate conventions of geometry/README.md.
 //
 // Axes: the stacking (axial) axis is y in 2-D (planar, axisymmetric) and z in 3-D; a normal
 // impact travels in +axial along the lateral origin. The *lateral distance* of a point is |x| in

@@ -1,5 +1,5 @@
 #pragma once
-// One run directory as the report reads it (DESIGN.md formats):
+// One run directory as the report reads it (the formats of docs/outputs.md):
 //   RUN/summary.json               sphield-solve's summary (status, energy, wall time, ...)
 //   RUN/post.json                  sphield-post's verdict and metrics
 //   RUN/post/rear_wall_damage.csv  the rear wall's damage map at the last snapshot

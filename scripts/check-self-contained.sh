@@ -18,7 +18,7 @@ report() {
     found=1
   fi
 }
-report "paths outside the repository" '\.\./shared/|shared/data/|shared/seed/|REFERENCE\.md'
+report "paths outside the repository" '\.\./shared/|shared/data/|shared/seed/|REFERENCE\.md|DESIGN\.md|STYLE\.md'
 report "tracker numbers" '\b[Ii]ssues? ?#?[0-9]+\b'
 if [ "$found" -ne 0 ]; then exit 1; fi
 echo "check-self-contained: ${#files[@]} files cite no path outside the repository and no tracker number"

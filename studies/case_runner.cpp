@@ -235,10 +235,16 @@ CaseResult run_case(const CaseSpec& spec, const RunnerConfig& config) {
       own_directory ? config.case_directory : config.study_directory / "cases" / spec.id;
   if (!prepare_case_directory(dir, spec, config, r)) return r;
   const CaseCommands cmd = case_commands(spec, config);
-  write_file_atomically(dir / "command.txt",
-                        command_line(config.toolchain.layout, cmd.layout) + "\n" +
-                            command_line(config.toolchain.solve, cmd.solve) + "\n" +
-                            command_line(config.toolchain.post, cmd.post) + "\n");
+  try {
+    write_file_atomically(dir / "command.txt",
+                          command_line(config.toolchain.layout, cmd.layout) + "\n" +
+                              command_line(config.toolchain.solve, cmd.solve) + "\n" +
+                              command_line(config.toolchain.post, cmd.post) + "\n");
+  } catch (const std::exception& e) {
+    r.verdict = Verdict::failed;
+    r.message = std::string("cannot write the case's command.txt: ") + e.what();
+    return r;
+  }
   if (!run_stage(r, dir, config, "layout", config.toolchain.layout, cmd.layout)) return r;
   if (!run_stage(r, dir, config, "solve", config.toolchain.solve, cmd.solve)) return r;
   if (!run_stage(r, dir, config, "post", config.toolchain.post, cmd.post)) return r;

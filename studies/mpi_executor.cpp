@@ -6,8 +6,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <deque>
+#include <iostream>
 #include <thread>
 #include <vector>
+
+#include "core/input_error.hpp"
 
 namespace sphield::studies {
 namespace {
@@ -170,7 +173,33 @@ void run_mpi_worker(const MpiSession& session, const RunnerConfig& config) {
     }
     const std::string text = receive_text(status);
     if (status.MPI_TAG == tag_stop) return;
-    CaseResult r = run_case(case_spec_from_json(nlohmann::json::parse(text)), config);
+    CaseSpec spec;
+    try {
+      spec = case_spec_from_json(nlohmann::json::parse(text));
+    } catch (const std::exception& e) {
+      // The coordinator's message is unreadable: no result can name its case, and the study
+      // would wait for it forever. Stop the whole job, saying why.
+      std::cerr << core::one_line(
+                       fmt::format("error: worker rank {}: unreadable case from rank 0: {}",
+                                   session.rank(), e.what()))
+                << std::endl;
+      session.abort(1);
+    }
+    CaseResult r;
+    try {
+      r = run_case(spec, config);
+    } catch (const std::exception& e) {
+      // A failure outside the case's own stages (e.g. its directory on a full disk): the case is
+      // reported failed, with the reason, and the study goes on.
+      r = CaseResult{};
+      r.id = spec.id;
+      r.diameter_m = spec.diameter_m;
+      r.velocity_m_s = spec.velocity_m_s;
+      r.angle_rad = spec.angle_rad;
+      r.threads = config.threads;
+      r.verdict = Verdict::failed;
+      r.message = std::string("worker failed: ") + e.what();
+    }
     r.host += fmt::format(" rank {}", session.rank());
     send_text(to_json(r).dump(), 0, tag_result);
   }

@@ -40,6 +40,16 @@ constexpr Column columns[] = {
     {"wall_yield", "ksi", false},    {"result", "", true},
 };
 
+/// "source, shotID, proj_mat, proj_density [g/cm3], ..." for the messages.
+std::string column_list() {
+  std::string out;
+  for (const auto& c : columns) {
+    out += (out.empty() ? "" : ", ") + std::string(c.name);
+    if (c.unit[0] != '\0' && std::string(c.unit) != "-") out += " [" + std::string(c.unit) + "]";
+  }
+  return out;
+}
+
 double relative_difference(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 }  // namespace
@@ -64,8 +74,7 @@ std::vector<TestShot> read_test_shots(const fs::path& csv, std::vector<SkippedSh
   for (const auto& c : columns) {
     const auto it = index.find(c.name);
     if (it == index.end())
-      fail(1, c.name, "",
-           "missing column (the pyBLOSSUM test database schema: docs/study-reference.md)");
+      fail(1, c.name, "", "missing column (the columns read: " + column_list() + ")");
     const std::string unit = it->second < units.size() ? units[it->second] : "";
     if (std::string(c.unit) != "-" && unit != c.unit) {
       fail(2, c.name, unit, fmt::format("the units row must give '{}' for this column", c.unit));

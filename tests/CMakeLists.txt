@@ -1,4 +1,4 @@
-# Test tiers (DESIGN.md): Catch2 tags [unit], [verification], [validation] become ctest labels.
+# Test tiers: Catch2 tags [unit], [verification], [validation] become ctest labels.
 # One executable per component; one ctest entry per (executable, tier).
 include(CTest)
 add_library(sphield_catch_main OBJECT catch_main.cpp)

@@ -97,7 +97,7 @@ Material read_material_section(const toml::table& root, const std::filesystem::p
 MieGruneisen read_mie_gruneisen(const toml::table& root, const std::filesystem::path& file,
                                 double density) {
   DeclaredReader r(material_common_keys(), common_section(root, file, "eos"), file, "eos", "eos");
-  r.string("type");
+  if (r.string("type") != "mie_gruneisen") r.fail("type", "must be mie_gruneisen here");
   return read_mie_gruneisen(r, density);
 }
 

@@ -14,7 +14,7 @@
 
 namespace sphield::solver {
 
-/// The closed set of models (STYLE.md: std::variant, one loop per material group).
+/// The closed set of models (a std::variant: one loop per material group).
 using MaterialModel = std::variant<ElasticPlasticModel, MetalDamageModel, CompositeDamageModel>;
 
 struct MaterialOptions {

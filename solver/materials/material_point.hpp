@@ -1,5 +1,5 @@
 #pragma once
-// The small interface between the SPH core and the material models (STYLE.md: a model is
+// The small interface between the SPH core and the material models (a model is
 // testable with three numbers and no particle container).
 //
 // Each step, for each particle, the core computes the velocity gradient L (eq 21), the new

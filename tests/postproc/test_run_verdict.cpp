@@ -115,7 +115,7 @@ TEST_CASE("the debris cloud reference is the last free-flight snapshot", "[unit]
         Approx(d.mass_kg).epsilon(1e-14));  // all five arrive
 }
 
-TEST_CASE("post.json carries the keys of DESIGN.md", "[unit]") {
+TEST_CASE("post.json carries the keys of docs/outputs.md", "[unit]") {
   const auto frame = frame_from_particles(make_snapshot(Dimension::axisymmetric, {}, 0));
   const auto a = analyse(Dimension::axisymmetric, SequenceSpec{}, every(1, 13));
   const auto j =

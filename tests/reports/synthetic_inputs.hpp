@@ -1,8 +1,8 @@
 #pragma once
 // Synthetic toolchain outputs for the report tests: run directories (snapshots written with
 // core::write_particle_file, summary.json, post.json, post/rear_wall_damage.csv) and a study
-// directory (study.json, curve.csv, cases/<id>/run/), in the formats of DESIGN.md, with a made-up
-// but plausible impact: the projectile and the bumper's centre fly on as a spreading debris
+// directory (study.json, curve.csv, cases/<id>/run/), in the formats of docs/outputs.md, with a
+// made-up but plausible impact: the projectile and the bumper's centre fly on as a spreading debris
 // cloud, the bumper fails near the axis and is damaged around it, a composite layer (if any)
 // takes damage-tensor components, the rear wall bulges.
 #include <fmt/format.h>

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "solver/materials/material_library.hpp"
 #include "solver/materials/mie_gruneisen.hpp"
 
 using sphield::solver::MieGruneisen;
@@ -78,4 +79,24 @@ TEST_CASE("Mie-Grueneisen: re-compressing hot expanded debris stays bounded", "[
   const double ideal_gas_bound = e_start * std::pow(2703.0 / rho_start, 1.97);
   CHECK(std::isfinite(e));
   CHECK(e <= ideal_gas_bound * 1.001);
+}
+
+TEST_CASE("read_mie_gruneisen refuses an [eos] of another type", "[unit][eos]") {
+  const auto mie = toml::parse(R"(
+[eos]
+type = "mie_gruneisen"
+sound_speed = "5240 m/s"
+hugoniot_slope = 1.4
+gruneisen = 1.97
+)");
+  const auto eos = sphield::solver::read_mie_gruneisen(mie, "mie.toml", 2703);
+  CHECK(eos.sound_speed == Approx(5240));
+  const auto gas = toml::parse(R"(
+[eos]
+type = "ideal_gas"
+gamma = 1.4
+)");
+  CHECK_THROWS_WITH(sphield::solver::read_mie_gruneisen(gas, "gas.toml", 1.0),
+                    Catch::Contains("gas.toml") && Catch::Contains("type") &&
+                        Catch::Contains("must be mie_gruneisen"));
 }

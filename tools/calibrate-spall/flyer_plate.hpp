@@ -10,9 +10,10 @@
 // (the interface opens when the contact stress would be tensile).
 //
 // Outputs: the target's free-surface velocity history u_fs(t), the spall strength from its
-// pull-back sigma_spall = 0.5 rho0 c0 (u_max - u_min) (c0: the EOS's bulk sound speed, as in
-// shared/data/REFERENCE.md), the peak pressure p and longitudinal stress -sigma_xx at a gauge
-// at the target's mid-plane, the release strain rate at the spall plane and the damage state.
+// pull-back sigma_spall = 0.5 rho0 c0 (u_max - u_min) (c0: the EOS's bulk sound speed, the
+// acoustic pull-back formula of the plate-impact tests), the peak pressure p and longitudinal
+// stress -sigma_xx at a gauge at the target's mid-plane, the release strain rate at the spall plane
+// and the damage state.
 #include <string>
 #include <vector>
 
