@@ -245,7 +245,9 @@ void check_layout_matches_case(const core::Case& c, const fs::path& layout_file,
                   c.source.string(), layout_file.string(), differences));
 }
 
-RunResult run_case(const core::Case& c, const core::ParticleSet* layout, const RunOptions& opt) {
+namespace {
+
+void check_run_options(const core::ParticleSet* layout, const RunOptions& opt) {
   if (opt.threads < 0 || opt.threads > max_threads) {
     throw core::InputError(core::input_error_text("", 0, "--threads", std::to_string(opt.threads),
                                                   fmt::format("must be in [1, {}]", max_threads)));
@@ -255,6 +257,213 @@ RunResult run_case(const core::Case& c, const core::ParticleSet* layout, const R
   }
   if (!opt.restart && layout == nullptr)
     throw std::invalid_argument("run_case: no layout and no restart");
+}
+
+/// Snapshots fall at k * every; a restart must keep the interval (end_time may grow), and its
+/// checkpoint must lie before the end time.
+void check_restart_timing(const core::Case& c, const Simulation& sim, const fs::path& restart) {
+  const double every = c.output.snapshot_every_s;
+  const double end = c.end_time_s;
+  const auto it = sim.run_info.find("snapshot_every_s");
+  if (it != sim.run_info.end() && it->second != every) {
+    throw core::InputError(
+        fmt::format("{}: output.snapshot_every = {:g} s differs from the checkpoint's {:g} s; "
+                    "restart with the same snapshot interval",
+                    restart.string(), every, it->second));
+  }
+  const auto next = sim.run_info.find("next_snapshot");
+  const double next_snapshot = next == sim.run_info.end() ? 0.0 : next->second;
+  if (std::min(end, next_snapshot * every) < sim.time() - 1e-12 * every) {
+    throw core::InputError(fmt::format(
+        "{}: snapshot {} at output.snapshot_every = {:g} s lies before the checkpoint's "
+        "t = {:g} s; restart with the run's own snapshot interval",
+        restart.string(), next_snapshot, every, sim.time()));
+  }
+  if (sim.time() >= end) {
+    throw core::InputError(
+        fmt::format("{}: the checkpoint is at t = {:g} s, not before case.end_time = {:g} s; "
+                    "raise case.end_time to continue the run",
+                    restart.string(), sim.time(), end));
+  }
+}
+
+/// A new run's bookkeeping, saved with its checkpoints: its id, the layout's fingerprint, the
+/// initial energy and momentum (for the conservation figures) and the output counters.
+void start_run_info(const core::Case& c, Simulation& sim) {
+  put_u64(sim.run_info, "run_id", new_run_id());
+  put_u64(sim.run_info, "layout_fingerprint", hash_value(core::layout_fingerprint(c).hash));
+  const auto e0 = sim.energy();
+  const Vec3 p0 = sim.momentum();
+  sim.run_info["initial_energy_j"] = e0.total();
+  sim.run_info["initial_momentum_x"] = p0(0);
+  sim.run_info["initial_momentum_y"] = p0(1);
+  sim.run_info["initial_momentum_z"] = p0(2);
+  sim.run_info["next_snapshot"] = 0;
+  sim.run_info["wall_seconds"] = 0;
+}
+
+/// One sphield-solve run into its directory: the time loop, the snapshots and checkpoints,
+/// summary.json and the progress lines.
+class RunWriter {
+ public:
+  RunWriter(const core::Case& c, const RunOptions& opt, Simulation& sim, int threads)
+      : c_(c),
+        opt_(opt),
+        sim_(sim),
+        dir_(opt.output_dir),
+        threads_(threads),
+        every_(c.output.snapshot_every_s),
+        end_(c.end_time_s),
+        tiny_(1e-12 * std::max(c.end_time_s, c.output.snapshot_every_s)),
+        run_id_(hex(*get_u64(sim.run_info, "run_id"))),
+        wall_before_(sim.run_info["wall_seconds"]),
+        start_steps_(sim.steps()) {
+    snapshot_options_.root_text["run_id"] = run_id_;
+    sim_.run_info["snapshot_every_s"] = every_;
+    for (double k = 0; k < sim_.run_info["next_snapshot"]; ++k)
+      pvd_.emplace_back(snapshot_time(k),
+                        fs::path("vtk") / fmt::format("{:06d}.vtu", static_cast<int>(k)));
+  }
+
+  RunResult run() {
+    if (!opt_.restart) write_outputs();
+    RunResult result;
+    auto last_progress = Clock::now();
+    std::uint64_t local_steps = 0;
+    while (sim_.time() < end_ - tiny_) {
+      if (opt_.max_steps && local_steps >= *opt_.max_steps) break;
+      const double next_out = snapshot_time(sim_.run_info["next_snapshot"]);
+      sim_.step(next_out - sim_.time());
+      ++local_steps;
+      if (local_steps % 5 == 0 || sim_.time() >= next_out - tiny_) {
+        if (auto problem = sim_.health()) return stop_unstable(*problem);
+      }
+      if (sim_.time() >= next_out - tiny_) write_outputs();
+      if (!opt_.quiet &&
+          std::chrono::duration<double>(Clock::now() - last_progress).count() > 2.0) {
+        last_progress = Clock::now();
+        print_progress();
+      }
+    }
+    result.completed = sim_.time() >= end_ - tiny_;
+    result.status = result.completed ? "completed" : "stopped";
+    result.steps = sim_.steps();
+    result.simulated_time_s = sim_.time();
+    result.wall_seconds = wall_now();
+    // Stopped early (max_steps): the last snapshot's checkpoint is the restart point.
+    write_summary(result.status);
+    return result;
+  }
+
+ private:
+  [[nodiscard]] double snapshot_time(double k) const { return std::min(end_, k * every_); }
+  [[nodiscard]] double wall_now() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+  /// The run went unstable: summary.json says why, the last good snapshot and checkpoint stay.
+  RunResult stop_unstable(const std::string& problem) {
+    RunResult result;
+    result.status = "failed: " + problem;
+    result.steps = sim_.steps();
+    result.simulated_time_s = sim_.time();
+    result.wall_seconds = wall_now();
+    write_summary(result.status);
+    std::fprintf(stderr,
+                 "sphield-solve: run unstable: %s; last good snapshot and checkpoint kept in %s\n",
+                 problem.c_str(), dir_.c_str());
+    return result;
+  }
+
+  void print_progress() const {
+    const double frac = sim_.time() / end_;
+    const double elapsed = wall_now();
+    const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
+    std::fprintf(stderr, "step %llu  t = %s / %s  dt = %s  %.0f%%  ETA %s\n",
+                 static_cast<unsigned long long>(sim_.steps()), human_time(sim_.time()).c_str(),
+                 human_time(end_).c_str(), human_time(sim_.dt_next()).c_str(), 100 * frac,
+                 human_wall(eta).c_str());
+  }
+
+  void write_summary(const std::string& status) {
+    const auto eb = sim_.energy();
+    const Vec3 p = sim_.momentum();
+    const double e0 = sim_.run_info["initial_energy_j"];
+    const double wall = wall_now();
+    const double steps_here = static_cast<double>(sim_.steps() - start_steps_);
+    nlohmann::json j;
+    j["particles"] = sim_.size();
+    j["steps"] = sim_.steps();
+    j["simulated_time_s"] = sim_.time();
+    j["wall_seconds"] = wall_before_ + wall;
+    j["threads"] = threads_;
+    j["particle_steps_per_second"] =
+        wall > 0 ? steps_here * static_cast<double>(sim_.size()) / wall : 0.0;
+    j["mean_neighbours"] = sim_.mean_neighbours();
+    j["dimension"] = core::to_string(c_.dimension);
+    j["energy"] = {{"initial_j", e0},
+                   {"final_j", eb.total()},
+                   {"kinetic_j", eb.kinetic},
+                   {"internal_j", eb.internal},
+                   {"relative_error", e0 != 0 ? (eb.total() - e0) / std::abs(e0) : 0.0}};
+    j["momentum"] = {{"initial_kg_m_s",
+                      {sim_.run_info["initial_momentum_x"], sim_.run_info["initial_momentum_y"],
+                       sim_.run_info["initial_momentum_z"]}},
+                     {"final_kg_m_s", {p(0), p(1), p(2)}}};
+    j["snapshots"] = static_cast<int>(sim_.run_info["next_snapshot"]);
+    j["status"] = status;
+    j["case"] = c_.name;
+    j["run_id"] = run_id_;
+    j["layout_fingerprint"] = "fnv1a64:" + hex(*get_u64(sim_.run_info, "layout_fingerprint"));
+    j["sphield_version"] = core::sphield_version();
+    j["git_revision"] = core::git_revision();
+    write_json_atomic(dir_ / "summary.json", j);
+  }
+
+  void write_outputs() {
+    const int k = static_cast<int>(sim_.run_info["next_snapshot"]);
+    const auto snap = sim_.snapshot();
+    core::write_particle_file(dir_ / "snapshots" / fmt::format("{:06d}.h5", k), snap,
+                              snapshot_options_);
+    if (opt_.write_vtk) {
+      geometry::write_vtu(dir_ / "vtk" / fmt::format("{:06d}.vtu", k), snap);
+      pvd_.emplace_back(sim_.time(), fs::path("vtk") / fmt::format("{:06d}.vtu", k));
+      geometry::write_pvd(dir_ / "particles.pvd", pvd_);
+    }
+    sim_.run_info["next_snapshot"] = k + 1;
+    sim_.run_info["wall_seconds"] = wall_before_ + wall_now();
+    // A checkpoint at the first and last snapshot and whenever output.checkpoint_every has
+    // passed since the last one (0: at every snapshot).
+    const double every_cp = c_.output.checkpoint_every_s;
+    const auto last = sim_.run_info.find("last_checkpoint_s");
+    const bool due = every_cp <= 0 || last == sim_.run_info.end() ||
+                     sim_.time() >= last->second + every_cp * (1 - 1e-9) ||
+                     sim_.time() >= end_ * (1 - 1e-12);
+    if (due) {
+      sim_.run_info["last_checkpoint_s"] = sim_.time();
+      sim_.write_checkpoint(dir_ / "checkpoint.h5");
+      sim_.request_resort();  // so that a restart from this checkpoint takes identical steps
+    }
+  }
+
+  const core::Case& c_;
+  const RunOptions& opt_;
+  Simulation& sim_;
+  fs::path dir_;
+  int threads_;
+  double every_, end_, tiny_;
+  std::string run_id_;
+  core::ParticleFileOptions snapshot_options_;
+  std::vector<std::pair<double, fs::path>> pvd_;
+  double wall_before_;
+  std::uint64_t start_steps_;
+  Clock::time_point start_ = Clock::now();
+};
+
+}  // namespace
+
+RunResult run_case(const core::Case& c, const core::ParticleSet* layout, const RunOptions& opt) {
+  check_run_options(layout, opt);
   const fs::path dir = opt.output_dir;
   // Everything that reads input comes first: a refused run leaves the directory untouched.
   Simulation sim =
@@ -269,42 +478,10 @@ RunResult run_case(const core::Case& c, const core::ParticleSet* layout, const R
   if (dir_error)
     throw core::IoError(
         fmt::format("{}: cannot create its folders: {}", dir.string(), dir_error.message()));
-
-  if (!opt.restart) {
-    put_u64(sim.run_info, "run_id", new_run_id());
-    put_u64(sim.run_info, "layout_fingerprint", hash_value(core::layout_fingerprint(c).hash));
-    const auto e0 = sim.energy();
-    const Vec3 p0 = sim.momentum();
-    sim.run_info["initial_energy_j"] = e0.total();
-    sim.run_info["initial_momentum_x"] = p0(0);
-    sim.run_info["initial_momentum_y"] = p0(1);
-    sim.run_info["initial_momentum_z"] = p0(2);
-    sim.run_info["next_snapshot"] = 0;
-    sim.run_info["wall_seconds"] = 0;
-  }
-  const double every = c.output.snapshot_every_s;
-  const double end = c.end_time_s;
-  // Snapshots fall at k * every; a restart must keep the interval (end_time may grow).
   if (opt.restart) {
-    const auto it = sim.run_info.find("snapshot_every_s");
-    if (it != sim.run_info.end() && it->second != every) {
-      throw core::InputError(
-          fmt::format("{}: output.snapshot_every = {:g} s differs from the checkpoint's {:g} s; "
-                      "restart with the same snapshot interval",
-                      opt.restart->string(), every, it->second));
-    }
-    if (std::min(end, sim.run_info["next_snapshot"] * every) < sim.time() - 1e-12 * every) {
-      throw core::InputError(fmt::format(
-          "{}: snapshot {} at output.snapshot_every = {:g} s lies before the checkpoint's "
-          "t = {:g} s; restart with the run's own snapshot interval",
-          opt.restart->string(), sim.run_info["next_snapshot"], every, sim.time()));
-    }
-    if (sim.time() >= end) {
-      throw core::InputError(
-          fmt::format("{}: the checkpoint is at t = {:g} s, not before case.end_time = {:g} s; "
-                      "raise case.end_time to continue the run",
-                      opt.restart->string(), sim.time(), end));
-    }
+    check_restart_timing(c, sim, *opt.restart);
+  } else {
+    start_run_info(c, sim);
   }
   if (continues_in_place) {
     // What the interrupted (or finished) run wrote after its checkpoint no longer holds: its
@@ -313,127 +490,7 @@ RunResult run_case(const core::Case& c, const core::ParticleSet* layout, const R
     std::error_code ec;
     fs::remove(dir / "summary.json", ec);
   }
-  const std::string run_id = hex(*get_u64(sim.run_info, "run_id"));
-  core::ParticleFileOptions snapshot_options;
-  snapshot_options.root_text["run_id"] = run_id;
-  sim.run_info["snapshot_every_s"] = every;
-  auto snapshot_time = [&](double k) { return std::min(end, k * every); };
-
-  std::vector<std::pair<double, fs::path>> pvd;
-  for (double k = 0; k < sim.run_info["next_snapshot"]; ++k)
-    pvd.emplace_back(snapshot_time(k),
-                     fs::path("vtk") / fmt::format("{:06d}.vtu", static_cast<int>(k)));
-
-  RunResult result;
-  const double wall_before = sim.run_info["wall_seconds"];
-  const auto start = Clock::now();
-  const std::uint64_t start_steps = sim.steps();
-  auto wall_now = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-
-  auto write_summary = [&](const std::string& status) {
-    const auto eb = sim.energy();
-    const Vec3 p = sim.momentum();
-    const double e0 = sim.run_info["initial_energy_j"];
-    const double wall = wall_now();
-    const double steps_here = static_cast<double>(sim.steps() - start_steps);
-    nlohmann::json j;
-    j["particles"] = sim.size();
-    j["steps"] = sim.steps();
-    j["simulated_time_s"] = sim.time();
-    j["wall_seconds"] = wall_before + wall;
-    j["threads"] = threads;
-    j["particle_steps_per_second"] =
-        wall > 0 ? steps_here * static_cast<double>(sim.size()) / wall : 0.0;
-    j["mean_neighbours"] = sim.mean_neighbours();
-    j["dimension"] = core::to_string(c.dimension);
-    j["energy"] = {{"initial_j", e0},
-                   {"final_j", eb.total()},
-                   {"kinetic_j", eb.kinetic},
-                   {"internal_j", eb.internal},
-                   {"relative_error", e0 != 0 ? (eb.total() - e0) / std::abs(e0) : 0.0}};
-    j["momentum"] = {{"initial_kg_m_s",
-                      {sim.run_info["initial_momentum_x"], sim.run_info["initial_momentum_y"],
-                       sim.run_info["initial_momentum_z"]}},
-                     {"final_kg_m_s", {p(0), p(1), p(2)}}};
-    j["snapshots"] = static_cast<int>(sim.run_info["next_snapshot"]);
-    j["status"] = status;
-    j["case"] = c.name;
-    j["run_id"] = run_id;
-    j["layout_fingerprint"] = "fnv1a64:" + hex(*get_u64(sim.run_info, "layout_fingerprint"));
-    j["sphield_version"] = core::sphield_version();
-    j["git_revision"] = core::git_revision();
-    write_json_atomic(dir / "summary.json", j);
-  };
-
-  auto write_outputs = [&] {
-    const int k = static_cast<int>(sim.run_info["next_snapshot"]);
-    const auto snap = sim.snapshot();
-    core::write_particle_file(dir / "snapshots" / fmt::format("{:06d}.h5", k), snap,
-                              snapshot_options);
-    if (opt.write_vtk) {
-      geometry::write_vtu(dir / "vtk" / fmt::format("{:06d}.vtu", k), snap);
-      pvd.emplace_back(sim.time(), fs::path("vtk") / fmt::format("{:06d}.vtu", k));
-      geometry::write_pvd(dir / "particles.pvd", pvd);
-    }
-    sim.run_info["next_snapshot"] = k + 1;
-    sim.run_info["wall_seconds"] = wall_before + wall_now();
-    // A checkpoint at the first and last snapshot and whenever output.checkpoint_every has
-    // passed since the last one (0: at every snapshot).
-    const double every_cp = c.output.checkpoint_every_s;
-    const auto last = sim.run_info.find("last_checkpoint_s");
-    const bool due = every_cp <= 0 || last == sim.run_info.end() ||
-                     sim.time() >= last->second + every_cp * (1 - 1e-9) ||
-                     sim.time() >= end * (1 - 1e-12);
-    if (due) {
-      sim.run_info["last_checkpoint_s"] = sim.time();
-      sim.write_checkpoint(dir / "checkpoint.h5");
-      sim.request_resort();  // so that a restart from this checkpoint takes identical steps
-    }
-  };
-
-  if (!opt.restart) write_outputs();
-  auto last_progress = Clock::now();
-  std::uint64_t local_steps = 0;
-  const double tiny = 1e-12 * std::max(end, every);
-  while (sim.time() < end - tiny) {
-    if (opt.max_steps && local_steps >= *opt.max_steps) break;
-    const double next_out = snapshot_time(sim.run_info["next_snapshot"]);
-    sim.step(next_out - sim.time());
-    ++local_steps;
-    if (local_steps % 5 == 0 || sim.time() >= next_out - tiny) {
-      if (auto problem = sim.health()) {
-        result.status = "failed: " + *problem;
-        result.steps = sim.steps();
-        result.simulated_time_s = sim.time();
-        result.wall_seconds = wall_now();
-        write_summary(result.status);
-        std::fprintf(
-            stderr,
-            "sphield-solve: run unstable: %s; last good snapshot and checkpoint kept in %s\n",
-            problem->c_str(), dir.c_str());
-        return result;
-      }
-    }
-    if (sim.time() >= next_out - tiny) write_outputs();
-    if (!opt.quiet && std::chrono::duration<double>(Clock::now() - last_progress).count() > 2.0) {
-      last_progress = Clock::now();
-      const double frac = sim.time() / end;
-      const double elapsed = wall_now();
-      const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
-      std::fprintf(stderr, "step %llu  t = %s / %s  dt = %s  %.0f%%  ETA %s\n",
-                   static_cast<unsigned long long>(sim.steps()), human_time(sim.time()).c_str(),
-                   human_time(end).c_str(), human_time(sim.dt_next()).c_str(), 100 * frac,
-                   human_wall(eta).c_str());
-    }
-  }
-  result.completed = sim.time() >= end - tiny;
-  result.status = result.completed ? "completed" : "stopped";
-  result.steps = sim.steps();
-  result.simulated_time_s = sim.time();
-  result.wall_seconds = wall_now();
-  // Stopped early (max_steps): the last snapshot's checkpoint is the restart point.
-  write_summary(result.status);
-  return result;
+  return RunWriter(c, opt, sim, threads).run();
 }
 
 }  // namespace sphield::solver
