@@ -393,6 +393,12 @@ void ParticleFields::restore(Simulation& s, const detail::CheckpointData& cp, co
       if (it == stored.end() && !f.info.checkpoint_fallback.empty()) {
         it = stored.find(std::string(f.info.checkpoint_fallback));  // an older checkpoint
       }
+      if constexpr (std::is_same_v<T, double>) {
+        if (it == stored.end() && f.info.checkpoint_zero_if_absent) {
+          values.assign(n, 0.0);  // a checkpoint written before the field existed
+          continue;
+        }
+      }
       const char* prefix = std::is_same_v<T, std::int32_t> ? "i_" : "d_";
       if (it == stored.end()) {
         const std::string needed = f.info.presence == FieldPresence::hourglass

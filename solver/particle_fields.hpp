@@ -83,6 +83,9 @@ struct FieldInfo {
   /// For checkpoints written before the field existed: the key whose values stand in. Empty: such
   /// a checkpoint is refused.
   std::string_view checkpoint_fallback = {};
+  /// For checkpoints written before the field existed, with no fallback key: zeros (a rate that
+  /// older runs did not keep, whose absence costs one step's part of a small term).
+  bool checkpoint_zero_if_absent = false;
   /// Initial value from this dataset of the layout (/particles/NAME); empty: none. A layout
   /// without an optional dataset (a further scalar) leaves the field at zero.
   std::string_view layout = {};
@@ -185,6 +188,12 @@ struct ParticleFields {
                               .layout = "specific_internal_energy",
                               .snapshot = "specific_internal_energy"}),
       field(&Simulation::de_, {.name = "de", .unit = "W/kg", .checkpoint = "p_de"}),
+      // The artificial viscosity's part of de (its heating, which the material's temperature
+      // takes as shock heating), from the same force pass as de.
+      field(&Simulation::visc_heat_, {.name = "de_visc",
+                                      .unit = "W/kg",
+                                      .checkpoint = "p_de_visc",
+                                      .checkpoint_zero_if_absent = true}),
       field(&Simulation::body_, {.name = "body",
                                  .unit = "1",
                                  .ghost = GhostCopy::at_build,

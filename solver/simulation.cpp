@@ -278,8 +278,11 @@ void Simulation::run_gradient_pass() {
 }
 
 void Simulation::run_force_pass() {
-  const pair::ForceOutput out{
-      {a_[0].data(), a_[1].data(), a_[2].data()}, de_.data(), vsig_.data(), cond_.data()};
+  const pair::ForceOutput out{{a_[0].data(), a_[1].data(), a_[2].data()},
+                              de_.data(),
+                              vsig_.data(),
+                              visc_heat_.data(),
+                              cond_.data()};
   pair::run_force_pass(pair_pass_input(), pair_lists_, out);
 }
 
@@ -359,6 +362,9 @@ void Simulation::update_materials(double dt) {
     in.density = rho_[i];
     in.specific_internal_energy = e_[i] + 0.5 * dt * de_[i];  // predicted e^{n+1}
     in.conduction_heating = thermal_ ? cond_[i] : 0.0;
+    // The artificial viscosity's heating of e (the shock's entropy; the rest of de is the
+    // stress work the material model accounts for itself) raises its temperature.
+    in.shock_heating = visc_heat_[i];
     // The material's thermal dissipation d_T = kappa |grad T|^2 / T (eq 8) takes its own kappa:
     // solver.heat_conduction's factor on kappa enters through this product.
     in.temperature_gradient_sq = thermal_ ? case_.solver.heat_conduction * grad_t2_[i] : 0.0;

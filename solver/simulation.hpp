@@ -185,7 +185,7 @@ class Simulation {
   // ghosts and datasets in solver/particle_fields.hpp; in the ghosted ones, indices >= n_ are
   // ghosts (images of real particles, ghosts_).
   std::vector<double> x_[3], v_[3], a_[3], x_build_[3];
-  std::vector<double> m_, h_, h0_, rho_, e_, de_, cs_, vol_, temp_, kappa_, p_;
+  std::vector<double> m_, h_, h0_, rho_, e_, de_, visc_heat_, cs_, vol_, temp_, kappa_, p_;
   std::vector<double> rho_init_;        // layout density (the density floor's reference)
   double density_floor_factor_ = 0.25;  // (h0 / h_max)^d
   std::vector<double> P_[6], R_[6];     // sigma~/rho~^2 and artificial stress (xx yy zz xy xz yz)

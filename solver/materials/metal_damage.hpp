@@ -61,11 +61,15 @@
 //      EOS (pressure and tension).
 //  Shock heating: T also takes the core's artificial-viscosity heating StepInput::shock_heating
 //      (W/kg; the seed's eq (6) has no such term, and without it a shocked particle releases
-//      cold and debris never melts). The core does not fill it yet (it is 0): the energy
-//      residual e1 - e0 - (the model's own stress work) is no substitute, as it also holds the
-//      contact work between bodies and, in axisymmetric runs, the difference between the
-//      ring-mass energy sum and sigma : L / rho near the axis (coarse axisymmetric debris at
-//      2.65 km/s came out at 1300 K with it).
+//      cold and debris never melts). The core passes the viscosity's part of de/dt, sum_j m_j
+//      Pi_ij v_ij . grad_i W_ij / 2 (solver/pair/force_pass.hpp): the shock's irreversible
+//      heating, which the reversible compression work (the thermoelastic term) does not hold.
+//      It heats T only; the failure criterion's D stays the model's own dissipation, so the
+//      viscous work of a shock front, which grows as the front narrows with the spacing, does
+//      not move the failure limit. The energy residual e1 - e0 - (the model's stress work) is
+//      no substitute: it also holds the contact work between bodies and, in axisymmetric runs,
+//      the difference between the ring-mass energy sum and sigma : L / rho near the axis
+//      (coarse axisymmetric debris at 2.65 km/s came out at 1300 K with it).
 //
 // Integration (per call, over in.dt), chosen to be stable for any dt:
 //  - The step is split into sub-steps h (adaptive: start with h = dt, halve when a sub-step would

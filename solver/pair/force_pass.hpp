@@ -109,6 +109,10 @@ void force_pass(const PassInput& in, PairLists& lists, const ForceOutput& out) {
     const double visc =
         artificial_viscosity<D, Axi>(alpha, beta, a, b, pair.hij, k.r2, k.vdotx, sp.vsig, sq.vsig);
     const double visc_work = 0.5 * visc * k.vdotx * pair.f;  // per unit mass of the partner
+    // The viscosity's heating, a part of de/dt of every kind of pair (below), kept apart for the
+    // material's temperature (StepInput::shock_heating).
+    sp.visc_heat += b.mass * visc_work;
+    sq.visc_heat += a.mass * visc_work;
     if (a.body != b.body) {
       contact_pair(a, b, k, visc, visc_work, sp, sq);
     } else if constexpr (Correct) {
@@ -134,6 +138,7 @@ void force_pass(const PassInput& in, PairLists& lists, const ForceOutput& out) {
     if (D == 2) out.acceleration[2][i] = 0.0;
     out.energy_rate[i] = de + (thermal ? out.conduction[i] : 0.0);
     out.signal_speed[i] = std::max(2.0 * me.sound_speed, s.vsig);
+    out.viscous_heating[i] = s.visc_heat;
   };
   for_each_pair(lists.blocks, sums_store.data(), source, term, finish);
 }

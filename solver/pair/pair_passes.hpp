@@ -122,6 +122,7 @@ struct ForceOutput {
   double* acceleration[3] = {};
   double* energy_rate = nullptr;       // de/dt, conduction (thermal runs) included
   double* signal_speed = nullptr;      // max(2 c, max over pairs of v_sig)
+  double* viscous_heating = nullptr;   // the artificial viscosity's part of energy_rate
   const double* conduction = nullptr;  // thermal runs: the gradient pass's conduction
 };
 

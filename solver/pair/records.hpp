@@ -60,11 +60,13 @@ struct GradientSums {
   double conduction;
 };
 
-/// Sums of the force pass: acceleration, de/dt and the largest pair signal speed.
+/// Sums of the force pass: acceleration, de/dt, the artificial viscosity's part of de/dt (its
+/// heating: the shock's entropy) and the largest pair signal speed.
 template <int D>
 struct ForceSums {
   double acc[D];
   double de;
+  double visc_heat;
   double vsig;
 };
 

@@ -15,6 +15,8 @@
 
 #include "solver/materials/material_library.hpp"
 #include "solver/materials/metal_damage.hpp"
+#include "solver/simulation.hpp"
+#include "support.hpp"
 
 using namespace sphield::solver;
 
@@ -255,4 +257,67 @@ TEST_CASE("the metal_damage reader checks the failure criterion and its locus, n
       with("criterion = \"johnson_cook\"", "criterion = \"dissipation\""), "Al7075-T6");
   REQUIRE(std::get<MetalDamageModel>(m.model).params().criterion ==
           MetalFailureCriterion::dissipation);
+}
+
+// ---- solver level: shock heating and melting in a plate impact ---------------------------------
+
+namespace {
+
+// Symmetric planar impact of the library's Al 6061-T6 (melting point 855 K): a 1 mm flyer at v on
+// a 3 mm target, 4 mm wide, dx = 0.125 mm, to 0.3 us (the flyer is shocked and released from its
+// rear face by then). Returns the median temperature and the median S_u of the flyer's central
+// particles (|x| < 1.5 mm).
+std::pair<double, double> impact_flyer_state(double v) {
+  const double dx = 1.25e-4;
+  const auto mats = sphield::test::write_test_materials(sphield::test::temp_dir("metal-melt"));
+  auto c = sphield::test::make_case(sphield::core::Dimension::planar, dx, 0.3e-6,
+                                    {{"flyer", "Al6061-T6"}, {"target", "Al6061-T6"}}, mats);
+  c.solver.material_model = "auto";
+  auto ps = sphield::test::empty_set(sphield::core::Dimension::planar, {"flyer", "target"}, dx);
+  auto all = [](double, double) { return true; };
+  sphield::test::add_block(ps, -0.002, 0.002, -0.001, 0.0, dx, 2703, 0, {0, v, 0}, all);
+  sphield::test::add_block(ps, -0.002, 0.002, 0.0, 0.003, dx, 2703, 1, {0, 0, 0}, all);
+  Simulation sim(c, ps);
+  while (sim.time() < 0.3e-6 * (1 - 1e-12)) {
+    sim.step(0.3e-6 - sim.time());
+    REQUIRE_FALSE(sim.health().has_value());
+  }
+  const auto snap = sim.snapshot();
+  const auto& temperature = snap.scalars.at("temperature");
+  const auto& stress = snap.tensors.at("deviatoric_stress");
+  std::vector<double> t, su;
+  for (std::size_t i = 0; i < snap.size(); ++i) {
+    if (snap.body[i] != 0 || std::abs(snap.position[i][0]) > 0.0015) continue;
+    t.push_back(temperature[i]);
+    const auto& s = stress[i];  // xx, yy, zz, xy, xz, yz
+    su.push_back(std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2] +
+                           2 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
+  }
+  REQUIRE(t.size() > 150);  // 24 columns x 8 rows of the flyer
+  const auto median = [](std::vector<double> x) {
+    std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+    return x[x.size() / 2];
+  };
+  return {median(t), median(su)};
+}
+
+}  // namespace
+
+TEST_CASE("plate impact: aluminium shocked at 7 km/s melts on release, at 2 km/s it does not",
+          "[verification]") {
+  // 7 km/s: up = 3.5 km/s, p = rho0 (c0 + s up) up = 96 GPa on Steinberg's Hugoniot, above the
+  // ~60 GPa at which aluminium begins to melt on release; 2 km/s: 18 GPa, released well below.
+  const double k = std::sqrt(2.0 / 3.0) * 0.29e9;  // the library file's yield limit
+  const auto [t_fast, su_fast] = impact_flyer_state(7000.0);
+  const auto [t_slow, su_slow] = impact_flyer_state(2000.0);
+  WARN("flyer centre, median: T " << t_fast << " K, S_u " << su_fast << " Pa at 7 km/s; T "
+                                  << t_slow << " K, S_u " << su_slow << " Pa at 2 km/s");
+  REQUIRE(t_fast > 855.0);  // above the melting point at the released density
+  // Without a yield limit only the viscous stress of eq (3), 2 eta0 |D'| with eta0 = 30 Pa*s,
+  // is left in the expanding flyer (60 MPa, a quarter of k, at its ~1e6 /s); solid, it flows at
+  // k plus that (at 2 km/s): 0.5 k lies between the two.
+  REQUIRE(su_fast < 0.5 * k);
+  REQUIRE(su_slow > 0.75 * k);
+  REQUIRE(t_slow < 855.0);
+  REQUIRE(t_slow > 293.0);  // shock heated all the same
 }

@@ -270,6 +270,16 @@ TEST_CASE("a checkpoint restores every state field bit for bit", "[unit][particl
   const auto& rho_init = scalar_field(c, "rho_init");
   for (std::size_t i = 0; i < c.size(); ++i) REQUIRE(rho_init[i] == data.doubles.at("p_rho")[i]);
 
+  // One written before the viscosity's heating rate was kept restarts with that rate zero.
+  REQUIRE(data.doubles.erase("p_de_visc") == 1);
+  REQUIRE(std::any_of(data.doubles.at("p_de").begin(), data.doubles.at("p_de").end(),
+                      [](double x) { return x != 0.0; }));
+  solver::detail::write_checkpoint_file(dir / "older-visc.h5", data);
+  const Simulation d = Simulation::from_checkpoint(a.case_definition(), dir / "older-visc.h5");
+  const auto& visc_heat = scalar_field(d, "de_visc");
+  REQUIRE(visc_heat.size() >= d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) REQUIRE(visc_heat[i] == 0.0);
+
   // A checkpoint without a field the case needs is refused, naming the dataset.
   REQUIRE(data.doubles.erase("deformation_gradient") == 1);
   solver::detail::write_checkpoint_file(dir / "no-hourglass.h5", data);
