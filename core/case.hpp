@@ -88,6 +88,7 @@ struct SolverSettings {
   double hourglass_stiffness = 0;
   /// End the run once the rear wall's verdict is settled (solver/verdict_monitor.hpp).
   bool stop_when_settled = false;
+  bool shock_heating = false;  // metal temperature takes the artificial viscosity's heating
 };
 
 struct OutputSettings {

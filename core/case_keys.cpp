@@ -138,6 +138,11 @@ std::vector<KeyDeclaration> solver_keys() {
        "is perforated, or the debris has reached it and it has come to rest "
        "(solver/verdict_monitor.hpp; summary.json's stop_reason says which). sphield-study, "
        "sphield-validate and sphield-run turn it on for their cases."},
+      {"solver.shock_heating", none, "bool", "false", "",
+       "The metals' temperature takes the artificial viscosity's heating (the shock's entropy; "
+       "metal_damage model), so that strongly shocked debris melts. Off by default: on the "
+       "near-limit calibration shots at 4 particles through the bumper it made 4 more walls "
+       "perforate that held in the tests (docs/validation.md)."},
   };
 }
 

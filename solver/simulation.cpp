@@ -335,6 +335,7 @@ void Simulation::update_materials(double dt) {
   const double art_eps = case_.solver.artificial_stress_epsilon;
   const bool art_stress = case_.solver.artificial_stress;
   const bool vary_h = case_.solver.variable_smoothing_length;
+  const bool shock_heating = case_.solver.shock_heating;
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
@@ -362,9 +363,10 @@ void Simulation::update_materials(double dt) {
     in.density = rho_[i];
     in.specific_internal_energy = e_[i] + 0.5 * dt * de_[i];  // predicted e^{n+1}
     in.conduction_heating = thermal_ ? cond_[i] : 0.0;
-    // The artificial viscosity's heating of e (the shock's entropy; the rest of de is the
-    // stress work the material model accounts for itself) raises its temperature.
-    in.shock_heating = visc_heat_[i];
+    // solver.shock_heating: the artificial viscosity's heating of e (the shock's entropy; the
+    // rest of de is the stress work the material model accounts for itself) raises its
+    // temperature.
+    in.shock_heating = shock_heating ? visc_heat_[i] : 0.0;
     // The material's thermal dissipation d_T = kappa |grad T|^2 / T (eq 8) takes its own kappa:
     // solver.heat_conduction's factor on kappa enters through this product.
     in.temperature_gradient_sq = thermal_ ? case_.solver.heat_conduction * grad_t2_[i] : 0.0;

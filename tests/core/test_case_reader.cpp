@@ -149,6 +149,7 @@ material_model = "elastic_plastic"
 gradient_correction = true
 force_correction = true
 stop_when_settled = true
+shock_heating = true
 
 [output]
 snapshot_every = "2 us"

@@ -265,14 +265,15 @@ namespace {
 
 // Symmetric planar impact of the library's Al 6061-T6 (melting point 855 K): a 1 mm flyer at v on
 // a 3 mm target, 4 mm wide, dx = 0.125 mm, to 0.3 us (the flyer is shocked and released from its
-// rear face by then). Returns the median temperature and the median S_u of the flyer's central
-// particles (|x| < 1.5 mm).
-std::pair<double, double> impact_flyer_state(double v) {
+// rear face by then), with solver.shock_heating = heating. Returns the median temperature and the
+// median S_u of the flyer's central particles (|x| < 1.5 mm).
+std::pair<double, double> impact_flyer_state(double v, bool heating) {
   const double dx = 1.25e-4;
   const auto mats = sphield::test::write_test_materials(sphield::test::temp_dir("metal-melt"));
   auto c = sphield::test::make_case(sphield::core::Dimension::planar, dx, 0.3e-6,
                                     {{"flyer", "Al6061-T6"}, {"target", "Al6061-T6"}}, mats);
   c.solver.material_model = "auto";
+  c.solver.shock_heating = heating;
   auto ps = sphield::test::empty_set(sphield::core::Dimension::planar, {"flyer", "target"}, dx);
   auto all = [](double, double) { return true; };
   sphield::test::add_block(ps, -0.002, 0.002, -0.001, 0.0, dx, 2703, 0, {0, v, 0}, all);
@@ -308,8 +309,12 @@ TEST_CASE("plate impact: aluminium shocked at 7 km/s melts on release, at 2 km/s
   // 7 km/s: up = 3.5 km/s, p = rho0 (c0 + s up) up = 96 GPa on Steinberg's Hugoniot, above the
   // ~60 GPa at which aluminium begins to melt on release; 2 km/s: 18 GPa, released well below.
   const double k = std::sqrt(2.0 / 3.0) * 0.29e9;  // the library file's yield limit
-  const auto [t_fast, su_fast] = impact_flyer_state(7000.0);
-  const auto [t_slow, su_slow] = impact_flyer_state(2000.0);
+  const auto [t_fast, su_fast] = impact_flyer_state(7000.0, true);
+  const auto [t_slow, su_slow] = impact_flyer_state(2000.0, true);
+  // Without the viscosity's heat the flyer releases near room temperature, solid.
+  const auto [t_cold, su_cold] = impact_flyer_state(7000.0, false);
+  WARN("without shock heating at 7 km/s: T " << t_cold << " K, S_u " << su_cold << " Pa");
+  REQUIRE(t_cold < 855.0);
   WARN("flyer centre, median: T " << t_fast << " K, S_u " << su_fast << " Pa at 7 km/s; T "
                                   << t_slow << " K, S_u " << su_slow << " Pa at 2 km/s");
   REQUIRE(t_fast > 855.0);  // above the melting point at the released density
