@@ -167,8 +167,8 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--workers", o.workers,
                  "local worker processes, and diameters per bisection round unless the "
-                 "study sets diameters_per_round (default: study.workers, else 1; under "
-                 "mpirun the number of ranks)")
+                 "study sets study.bisection.diameters_per_round (default: study.workers, "
+                 "else 1; under mpirun the number of ranks)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--threads-per-case", o.threads_per_case,
                  "solver threads per case (default max(1, cores / workers))")

@@ -63,7 +63,7 @@ void add_sweep_keys(std::vector<KeyDeclaration>& keys) {
   keys.push_back({"study.workers", none, "integer", "", "[1, 4096]",
                   "Local worker processes when `--workers` is not given (1 without either; "
                   "under mpirun the number of ranks). Also the number of diameters per "
-                  "bisection round unless `diameters_per_round` is set."});
+                  "bisection round unless `study.bisection.diameters_per_round` is set."});
   keys.push_back({"study.case_set", none, "string list", "[]", "",
                   "`KEY=VALUE` overrides applied to every case, as `--set` on the case "
                   "binaries, e.g. `[\"case.spacing=\\\"0.25 mm\\\"\", \"output.vtk=false\"]`."});

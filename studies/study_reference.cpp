@@ -72,7 +72,7 @@ sphield-study STUDY.toml -o STUDY/ [--workers N] [--threads-per-case T] [--set K
 | option | meaning |
 | --- | --- |
 | `-o, --output STUDY/` | study directory; created, or resumed when it holds this study |
-| `--workers N` | local worker processes, and diameters per bisection round unless `diameters_per_round` is set (default `study.workers`, else 1; under mpirun the number of ranks) |
+| `--workers N` | local worker processes, and diameters per bisection round unless `study.bisection.diameters_per_round` is set (default `study.workers`, else 1; under mpirun the number of ranks) |
 | `--threads-per-case T` | solver threads per case (default max(1, cores / workers); under mpirun see [cluster](cluster.md)) |
 | `--set KEY=VALUE` | override a study-file key (repeatable) |
 | `--dry-run` | print the plan (BLE, workers, threads, the BLE diameter per point) and the first round's commands; run nothing |
