@@ -311,3 +311,74 @@ TEST_CASE("material behind an intact-looking wall: perforation", "[unit]") {
     CHECK(rear_wall(p, frame).mode == FailureMode::none);
   }
 }
+
+TEST_CASE("a 3-D disk wall: its edge is no hole, with or without symmetry planes", "[unit]") {
+  // A 3-D layer is a disk; the occupancy grid is a box around it. Before the fix the box's
+  // corners beyond the disk were open from front to rear, and every 3-D run (full, half or
+  // quarter model) had its rear wall "perforated" from t = 0.
+  const Dimension d = Dimension::three_d;
+  const double radius = half_width;
+  struct Model {
+    const char* name;
+    bool x_plane, y_plane;
+  };
+  for (const Model m :
+       {Model{"full", false, false}, Model{"half", true, false}, Model{"quarter", true, true}}) {
+    INFO(m.name);
+    auto in_model = [&](const Vec3d& x) {
+      return (!m.x_plane || x[0] > 0) && (!m.y_plane || x[1] > 0);
+    };
+    auto disk = [&](const std::function<bool(const Vec3d&)>& extra) {
+      ParticleSet p = empty_set(d, s);
+      auto keep = [&](const Vec3d& x) {
+        return in_model(x) && lateral_distance(d, x) < radius && (!extra || extra(x));
+      };
+      add_plate(p, 1, 0.0, 2 * s, half_width, s, keep);
+      add_plate(p, 2, rear_front, thickness, half_width, s, keep);
+      return p;
+    };
+    const auto intact = disk({});
+    const auto frame = frame_from_particles(intact);
+    {
+      const auto r = rear_wall(intact, frame);
+      CHECK_FALSE(r.through_path);
+      CHECK(r.mode == FailureMode::none);
+      CHECK(r.hole_diameter_m == 0.0);
+    }
+    {
+      // The rim pulled in by 0.8 s (a bulge draws the edge inwards): still no hole.
+      auto p = intact;
+      const double scale = (radius - 0.8 * s) / radius;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.body[i] != 2) continue;
+        p.position[i][0] *= scale;
+        p.position[i][1] *= scale;
+      }
+      const auto r = rear_wall(p, frame);
+      CHECK_FALSE(r.through_path);
+      CHECK(r.mode == FailureMode::none);
+    }
+    {
+      // A central hole of diameter 10 s: perforation, and its diameter.
+      const auto p = disk(
+          [&](const Vec3d& x) { return x[2] < rear_front || lateral_distance(d, x) >= 5 * s; });
+      const auto r = rear_wall(p, frame);
+      CHECK(r.through_path);
+      CHECK(r.mode == FailureMode::perforation);
+      CHECK(r.hole_diameter_m == Approx(10 * s).epsilon(0.15));
+    }
+    {
+      // The hole and a one-spacing slot from it to 2 s inside the edge (a crack that stops at
+      // the rim band): still a perforation; the slot does not make the hole "the edge".
+      const auto p = disk([&](const Vec3d& x) {
+        if (x[2] < rear_front) return true;
+        const bool hole = lateral_distance(d, x) < 5 * s;
+        const bool slot = x[0] > 0 && x[0] < radius - 2 * s && std::abs(x[1] - 0.5 * s) < 0.6 * s;
+        return !hole && !slot;
+      });
+      const auto r = rear_wall(p, frame);
+      CHECK(r.through_path);
+      CHECK(r.mode == FailureMode::perforation);
+    }
+  }
+}
