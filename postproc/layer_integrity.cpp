@@ -260,83 +260,58 @@ std::vector<std::int32_t> cell_owners(const ParticleSet& ps, const Grid& g,
   return owner;
 }
 
-/// The cells to keep closed in the floods: the solid cells and the columns outside the plate.
-/// The grid is a box around the plate, and a 3-D layer is a disk: the box's corners beyond
-/// the disk are open from the front row to the rear, which is no hole. A lateral column with
-/// no solid cell at any axial row that is reached from the grid's outer lateral boundary (not
-/// the axis or a symmetry plane) through such columns, without entering the plate inside its
-/// rim band (lateral distance < half width - rim_band_spacings s), is outside: the plate's
-/// edge, however far it was pulled in, but never a hole or crack inside the rim. With no solid
-/// cell at all (no intact part) nothing is closed: the layer is open everywhere.
+/// The cells to keep closed in the floods: the solid cells and the open cells outside the
+/// plate. The grid is a box around the plate, and a 3-D layer is a disk: the box's corners
+/// beyond the disk are open from the front row to the rear, and so is the fringe of cells
+/// between the staircase edge of the disk's lattice and the box, which is no hole. Open cells
+/// reached from the grid's outer lateral faces (not the axis or a symmetry plane) through open
+/// cells without entering the plate inside its rim band (lateral distance < half width -
+/// rim_band_spacings s) are outside: the plate's edge, however far it was pulled in, but never
+/// a hole or crack inside the rim band.
 std::vector<char> closed_cells(const Grid& g, const std::vector<char>& solid, Dimension dim,
                                double hw, double s) {
   std::vector<char> closed = solid;
   const auto ax = static_cast<std::size_t>(g.axial());
-  const std::int64_t n0 = g.n[0];
-  const std::int64_t n1 = g.dims == 3 ? g.n[1] : 1;
-  auto cell = [&](std::int64_t i0, std::int64_t i1, std::int64_t a) {
-    std::array<std::int64_t, 3> i{i0, 0, 0};
-    if (g.dims == 3) i[1] = i1;
-    i[ax] = a;
-    return static_cast<std::size_t>(g.index(i));
-  };
-  std::vector<char> covered(static_cast<std::size_t>(n0 * n1), 0);
-  bool any = false;
-  for (std::int64_t i1 = 0; i1 < n1; ++i1) {
-    for (std::int64_t i0 = 0; i0 < n0; ++i0) {
-      for (std::int64_t a = 0; a < g.n[ax]; ++a) {
-        if (solid[cell(i0, i1, a)]) {
-          covered[static_cast<std::size_t>(i1 * n0 + i0)] = 1;
-          any = true;
-          break;
-        }
-      }
-    }
-  }
-  if (!any) return closed;
   const double band = hw - rim_band_spacings * s;
-  auto may_enter = [&](std::int64_t i0, std::int64_t i1) {
-    if (covered[static_cast<std::size_t>(i1 * n0 + i0)]) return false;
-    Vec3d x{g.centre(0, i0), g.dims == 3 ? g.centre(1, i1) : 0.0, 0.0};
+  auto may_enter = [&](const std::array<std::int64_t, 3>& i) {
+    if (closed[static_cast<std::size_t>(g.index(i))]) return false;
+    Vec3d x{0, 0, 0};
+    for (std::size_t d = 0; d < ax; ++d) x[d] = g.centre(static_cast<int>(d), i[d]);
     return lateral_distance(dim, x) >= band;
   };
   // The low side of a lateral axis is a mirror (the axis, a symmetry plane) where the grid
   // starts at 0 rather than at the plate's far edge (as row_diameter_3d tells it).
   std::array<bool, 2> low_outer{true, true};
-  for (std::size_t d = 0; d + 1 < static_cast<std::size_t>(g.dims); ++d) {
+  for (std::size_t d = 0; d < ax; ++d) {
     low_outer[d] = !(g.lo[d] > -hw + s && std::abs(g.lo[d]) <= s);
   }
-  std::vector<char> outside(covered.size(), 0);
-  std::vector<std::int64_t> queue;
-  auto seed = [&](std::int64_t i0, std::int64_t i1) {
-    const auto c = static_cast<std::size_t>(i1 * n0 + i0);
-    if (outside[c] || !may_enter(i0, i1)) return;
-    outside[c] = 1;
-    queue.push_back(static_cast<std::int64_t>(c));
+  std::vector<std::array<std::int64_t, 3>> queue;
+  auto visit = [&](const std::array<std::int64_t, 3>& i) {
+    if (!may_enter(i)) return;
+    closed[static_cast<std::size_t>(g.index(i))] = 1;
+    queue.push_back(i);
   };
-  for (std::int64_t i1 = 0; i1 < n1; ++i1) {
-    seed(n0 - 1, i1);
-    if (low_outer[0]) seed(0, i1);
-  }
-  if (g.dims == 3) {
-    for (std::int64_t i0 = 0; i0 < n0; ++i0) {
-      seed(i0, n1 - 1);
-      if (low_outer[1]) seed(i0, 0);
+  std::array<std::int64_t, 3> i{0, 0, 0};
+  for (i[2] = 0; i[2] < g.n[2]; ++i[2]) {
+    for (i[1] = 0; i[1] < g.n[1]; ++i[1]) {
+      for (i[0] = 0; i[0] < g.n[0]; ++i[0]) {
+        bool face = false;
+        for (std::size_t d = 0; d < ax; ++d) {
+          face = face || i[d] == g.n[d] - 1 || (low_outer[d] && i[d] == 0);
+        }
+        if (face) visit(i);
+      }
     }
   }
   for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::int64_t c = queue[head];
-    const std::int64_t i0 = c % n0;
-    const std::int64_t i1 = c / n0;
-    if (i0 > 0) seed(i0 - 1, i1);
-    if (i0 + 1 < n0) seed(i0 + 1, i1);
-    if (i1 > 0) seed(i0, i1 - 1);
-    if (i1 + 1 < n1) seed(i0, i1 + 1);
-  }
-  for (std::int64_t i1 = 0; i1 < n1; ++i1) {
-    for (std::int64_t i0 = 0; i0 < n0; ++i0) {
-      if (!outside[static_cast<std::size_t>(i1 * n0 + i0)]) continue;
-      for (std::int64_t a = 0; a < g.n[ax]; ++a) closed[cell(i0, i1, a)] = 1;
+    const auto c = queue[head];
+    for (std::size_t d = 0; d < static_cast<std::size_t>(g.dims); ++d) {
+      for (const int step : {-1, 1}) {
+        auto j = c;
+        j[d] += step;
+        if (j[d] < 0 || j[d] >= g.n[d]) continue;
+        visit(j);
+      }
     }
   }
   return closed;
@@ -446,12 +421,15 @@ double hole_diameter(const ParticleSet& ps, const OpenRegion& o, double s, doubl
   return std::isfinite(narrowest) ? narrowest : 0.0;
 }
 
-/// Whether x is in the rear region: open cells connected to the grid's rear row, or past it.
+/// Whether x is in the rear region: open cells connected to the grid's rear row, or past that
+/// row behind one of its open cells (not behind the columns closed outside the plate: debris
+/// that flew past a 3-D disk's edge is not behind it).
 bool in_rear_region(const Grid& g, const std::vector<char>& rear, const Vec3d& x) {
   std::array<std::int64_t, 3> idx{0, 0, 0};
   switch (locate(g, x, idx)) {
     case Where::after:
-      return true;
+      idx[static_cast<std::size_t>(g.axial())] = g.n[static_cast<std::size_t>(g.axial())] - 1;
+      return rear[static_cast<std::size_t>(g.index(idx))] != 0;
     case Where::inside:
       return rear[static_cast<std::size_t>(g.index(idx))] != 0;
     default:

@@ -44,12 +44,14 @@ struct Run {
 };
 
 // Runs the toolchain for one diameter.
-Run run_diameter(const fs::path& root, const std::string& diameter) {
+Run run_diameter(const fs::path& root, const std::string& diameter,
+                 const std::string& extra_set = "") {
   const fs::path case_file =
       fs::path(SPHIELD_SOURCE_DIR) / "tests" / "postproc" / "sphere_plate_wall.toml";
   const fs::path dir = root / diameter;
   fs::create_directories(dir);
-  const std::string set = fmt::format("--set 'projectile.diameter=\"{} mm\"'", diameter);
+  const std::string set =
+      fmt::format("--set 'projectile.diameter=\"{} mm\"' {}", diameter, extra_set);
   const std::string log = (dir / "log.txt").string();
   int rc = shell(fmt::format("'{}' '{}' {} -o '{}' --quiet >> '{}' 2>&1",
                              (bin_dir() / "sphield-layout").string(), case_file.string(), set,
@@ -125,6 +127,26 @@ TEST_CASE("a real run: the verdict flips from none to failure as the projectile 
     CHECK(subsampled(small_run.dir, step).at("failure_mode") == small.at("failure_mode"));
     CHECK(subsampled(large_run.dir, step).at("failure_mode") == large.at("failure_mode"));
   }
+  std::error_code ec;
+  fs::remove_all(root, ec);
+}
+
+TEST_CASE("a real 3-D quarter-model run of a shot that holds is not perforated", "[verification]") {
+  // The 0.4 mm shot of the test above, in 3-D with two symmetry planes (coarser, 0.2 mm, so
+  // that it takes seconds). A 3-D layer is a disk in a box-shaped occupancy grid; when the box's
+  // corners counted as a through path every 3-D run stopped as perforated at its first check.
+  const fs::path root = fs::temp_directory_path() / fmt::format("sphield-post-real3d-{}", getpid());
+  fs::remove_all(root);
+  const auto run = run_diameter(root, "0.4",
+                                "--set 'case.dimension=\"3d\"' --set 'case.symmetry=\"quarter\"' "
+                                "--set 'case.spacing=\"0.2 mm\"'");
+  const auto& post = run.post;
+  INFO("failure mode: " << post.at("failure_mode"));
+  CHECK(post.at("dimension") == "3d");
+  CHECK(post.at("perforated") == false);
+  CHECK(post.at("failure_mode") == "none");
+  CHECK(post.at("rear_wall").at("through_path") == false);
+  CHECK(post.at("rear_wall").at("hole_diameter_m").get<double>() == 0.0);
   std::error_code ec;
   fs::remove_all(root, ec);
 }

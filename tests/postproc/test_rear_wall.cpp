@@ -346,6 +346,24 @@ TEST_CASE("a 3-D disk wall: its edge is no hole, with or without symmetry planes
       CHECK(r.hole_diameter_m == 0.0);
     }
     {
+      // A bumper particle that flew past the disk's edge, in the box's corner behind the wall:
+      // not material behind the wall.
+      auto p = intact;
+      const double corner = 0.9 * radius;  // lateral distance 1.27 radius: beyond the edge
+      add_particle(p, 1, Vec3d{corner, corner, rear_face + 5 * s}, Vec3d{0, 0, 3000}, s);
+      const auto r = rear_wall(p, frame);
+      CHECK(r.material_behind_mass_kg == 0.0);
+      CHECK(r.mode == FailureMode::none);
+    }
+    {
+      // The same particle behind the wall's centre is material behind it.
+      auto p = intact;
+      add_particle(p, 1, Vec3d{2.5 * s, 2.5 * s, rear_face + 5 * s}, Vec3d{0, 0, 3000}, s);
+      const auto r = rear_wall(p, frame);
+      CHECK(r.material_behind_mass_kg > 0.0);
+      CHECK(r.mode == FailureMode::perforation);
+    }
+    {
       // The rim pulled in by 0.8 s (a bulge draws the edge inwards): still no hole.
       auto p = intact;
       const double scale = (radius - 0.8 * s) / radius;
