@@ -70,6 +70,9 @@ DebrisCloud measure_debris_cloud(const ParticleSet& ps, const ShieldFrame& frame
     share.mass_kg += m;
     share.axial_momentum_kg_m_s += m * v[ax];
     share.kinetic_energy_j += ke;
+    if (ps.position[i][ax] >= rear_front - ps.smoothing_length[i]) {
+      c.touching_rear_wall_mass_kg += m;
+    }
     if (ps.position[i][ax] >= rear_front) {
       c.at_rear_wall.mass_kg += m;
       c.at_rear_wall.axial_momentum_kg_m_s += m * v[ax];

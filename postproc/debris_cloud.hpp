@@ -23,6 +23,9 @@
 //   projectile / bumper / other: mass, axial momentum and kinetic energy of the debris from the
 //   projectile body, from the first layer's body, and from any other layer.
 //   at_rear_wall: the same for debris at or beyond the rear wall's original front face.
+//   touching_rear_wall_mass_kg: the mass of debris at the rear wall or within its own smoothing
+//   length h short of the front face, where the contact force holds a particle that strikes
+//   the wall (it may rebound without ever passing the face): whether the debris has arrived.
 //   rear_wall_axial_momentum_kg_m_s, rear_wall_kinetic_energy_j: of the whole rear-wall body
 //   (what the wall has received).
 #include <cstddef>
@@ -60,6 +63,7 @@ struct DebrisCloud {
   double half_angle_deg = 0;
   MaterialShare projectile, bumper, other;
   MaterialShare at_rear_wall;
+  double touching_rear_wall_mass_kg = 0;
   double rear_wall_axial_momentum_kg_m_s = 0;
   double rear_wall_kinetic_energy_j = 0;
 };

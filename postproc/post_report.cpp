@@ -95,6 +95,7 @@ nlohmann::json post_json(const RunVerdict& v, const std::vector<SnapshotAnalysis
       {"peak_debris_mass_kg", v.peak_debris_mass_at_rear_wall_kg},
       {"peak_debris_axial_momentum_kg_m_s", v.peak_debris_momentum_at_rear_wall_kg_m_s},
       {"peak_debris_kinetic_energy_j", v.peak_debris_energy_at_rear_wall_j},
+      {"peak_debris_touching_mass_kg", v.peak_debris_touching_rear_wall_kg},
       {"peak_momentum_reaching_wall_kg_m_s", v.peak_momentum_reaching_rear_wall_kg_m_s},
       {"peak_wall_kinetic_energy_j", v.peak_rear_wall_kinetic_energy_j}};
   out["failure_time_s"] =

@@ -96,6 +96,8 @@ RunVerdict combine_snapshots(const std::vector<SnapshotAnalysis>& snapshots,
         std::max(v.peak_debris_mass_at_rear_wall_kg, d.at_rear_wall.mass_kg);
     v.peak_debris_momentum_at_rear_wall_kg_m_s =
         std::max(v.peak_debris_momentum_at_rear_wall_kg_m_s, d.at_rear_wall.axial_momentum_kg_m_s);
+    v.peak_debris_touching_rear_wall_kg =
+        std::max(v.peak_debris_touching_rear_wall_kg, d.touching_rear_wall_mass_kg);
     v.peak_debris_energy_at_rear_wall_j =
         std::max(v.peak_debris_energy_at_rear_wall_j, d.at_rear_wall.kinetic_energy_j);
     v.peak_momentum_reaching_rear_wall_kg_m_s =

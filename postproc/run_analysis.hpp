@@ -81,6 +81,7 @@ struct RunVerdict {
   double peak_debris_mass_at_rear_wall_kg = 0;
   double peak_debris_momentum_at_rear_wall_kg_m_s = 0;  // axial
   double peak_debris_energy_at_rear_wall_j = 0;
+  double peak_debris_touching_rear_wall_kg = 0;  // DebrisCloud::touching_rear_wall_mass_kg
   /// max over snapshots of (axial momentum of debris at the rear wall + the rear wall's own):
   /// the axial momentum that has reached the rear wall.
   double peak_momentum_reaching_rear_wall_kg_m_s = 0;

@@ -23,7 +23,7 @@ SettleEvidence settle_evidence(const ParticleSet& ps, const ShieldFrame& frame,
   SettleEvidence e;
   e.time_s = analysis.time_s;
   e.rear_wall_mode = analysis.rear_wall().mode;
-  e.debris_at_rear_wall = analysis.debris.at_rear_wall.mass_kg > 0;
+  e.debris_at_rear_wall = analysis.debris.touching_rear_wall_mass_kg > 0;
   e.arrived_momentum_kg_m_s = analysis.debris.at_rear_wall.axial_momentum_kg_m_s +
                               analysis.debris.rear_wall_axial_momentum_kg_m_s;
 

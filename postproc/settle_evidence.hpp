@@ -6,7 +6,8 @@
 // Definitions (the rear wall is frame.rear_wall(), its intact part and the debris as in
 // layer_integrity.hpp and debris_cloud.hpp; "axial" along the stacking axis, shield_frame.hpp):
 //   rear_wall_mode        the rear wall's failure mode in this snapshot (analyse_snapshot).
-//   debris_at_rear_wall   debris mass at or beyond the rear wall's original front face > 0.
+//   debris_at_rear_wall   debris mass touching the rear wall > 0: at or beyond its original
+//                         front face or within its own h short of it (debris_cloud.hpp).
 //   rear_wall_dissipation_j   sum of m D (D the specific dissipation, seed eq 8) over the rear
 //                         wall's intact part and its loose material behind its rear face (not
 //                         intact, not spall, centre past the original rear face): the plastic

@@ -279,7 +279,10 @@ std::optional<std::string> inconclusive_reason(const nlohmann::json& post,
     if (!s.contains(key) || !s[key].is_number()) return std::nullopt;
     return s[key].get<double>();
   };
-  const auto reached = number("rear_wall_loading", "peak_debris_mass_kg");
+  // Arrived: debris touched the wall (within its h of the front face: a coarse cloud may only
+  // rebound from it); post.json files of older builds have only the mass past the face.
+  auto reached = number("rear_wall_loading", "peak_debris_touching_mass_kg");
+  if (!reached) reached = number("rear_wall_loading", "peak_debris_mass_kg");
   const auto position = number("debris_cloud", "leading_edge_position_m");
   const auto speed = number("debris_cloud", "leading_edge_velocity_m_s");
   if (!reached || *reached > 0 || !position || !speed) return std::nullopt;

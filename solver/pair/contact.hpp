@@ -27,16 +27,21 @@ SPHIELD_PAIR_KERNEL double contact_pressure(double pressure, double density, dou
 template <int D>
 SPHIELD_PAIR_KERNEL void contact_pair(const ForceRecord<D>& a, const ForceRecord<D>& b,
                                       const PairKinematics<D>& k, double visc, double visc_work,
-                                      ForceSums<D>& sp, ForceSums<D>& sq) {
+                                      ForceSums<D>& sp, ForceSums<D>& sq, double own_sign = 1.0) {
   const double* grad = k.grad;
-  const double c = a.contact_pressure + b.contact_pressure;
+  // own_sign: -1 across the axis of an axisymmetric run, in the radial equation only
+  // (momentum_energy.hpp).
+  double own_work = 0;  // p's own pressure term : v_pq (x) grad
   double dvg = 0;
   for (int d = 0; d < D; ++d) {
+    const double own = d == 0 ? own_sign * a.contact_pressure : a.contact_pressure;
+    const double c = own + b.contact_pressure;
     sp.acc[d] += b.mass * (-visc * grad[d] + c * grad[d]);
     sq.acc[d] += a.mass * (visc * grad[d] - c * grad[d]);
     dvg += k.dv[d] * grad[d];
+    own_work += own * k.dv[d] * grad[d];
   }
-  sp.de += b.mass * (visc_work - a.contact_pressure * dvg);
+  sp.de += b.mass * (visc_work - own_work);
   sq.de += a.mass * (visc_work - b.contact_pressure * dvg);
 }
 

@@ -113,13 +113,16 @@ void force_pass(const PassInput& in, PairLists& lists, const ForceOutput& out) {
     // material's temperature (StepInput::shock_heating).
     sp.visc_heat += b.mass * visc_work;
     sq.visc_heat += a.mass * visc_work;
+    // An image across the axis (real particles stay at r > 0): p's own term with its signed
+    // ring mass (momentum_energy.hpp).
+    const double own_sign = Axi && b.x[0] < 0.0 ? -1.0 : 1.0;
     if (a.body != b.body) {
-      contact_pair(a, b, k, visc, visc_work, sp, sq);
+      contact_pair(a, b, k, visc, visc_work, sp, sq, own_sign);
     } else if constexpr (Correct) {
       corrected_momentum_energy_pair(a, b, k, pair.fn, visc, visc_work, corr[p], corr[q], volp[p],
                                      volp[q], sp, sq);
     } else {
-      momentum_energy_pair(a, b, k, pair.fn, visc, visc_work, sp, sq);
+      momentum_energy_pair(a, b, k, pair.fn, visc, visc_work, sp, sq, own_sign);
     }
   };
   const MaterialPoint* const state = fields.state;

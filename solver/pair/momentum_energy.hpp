@@ -20,7 +20,20 @@
 // plain form.
 //
 // Axisymmetric runs add the hoop terms per particle: a_r += -sigma_tt / (rho r_eff),
-// de/dt += sigma_tt v_r / (rho r_eff).
+// de/dt += sigma_tt v_r / (rho r_eff). They cancel the ring geometry of the pair sum, whose P_i
+// part is sigma_i / (2 pi r_i rho_i^2) sum_j m_j grad W_ij with ring masses m_j = 2 pi r_j
+// rho_j A_j: (sigma_i / (rho_i r_i)) sum_j A_j r_j grad W_ij, which is sigma_i / (rho_i r_i)
+// e_r (plus the free-surface term) only if the images across the axis, at r_j < 0, count with
+// their signed ring mass. Their stored mass is the source's, 2 pi |r_j| rho A_j, so a pair with
+// an image across the axis takes its partner's own term with own_sign = -1 (its P_j term,
+// m_j sigma_j / (2 pi |r_j| rho_j^2) = A_j sigma_j / rho_j, does not depend on the sign). Only
+// the radial equation takes the sign: in the axial one sum_j A_j |r_j| d_z W_ij vanishes for a
+// uniform field either way, and the unsigned form keeps the axial momentum exactly (the pairs
+// (i, image of j) and (j, image of i) cancel). With
+// +1 a uniform stress pushed the particles next to the axis outwards under compression and
+// pulled them onto it under tension: in a 7 km/s sphere-on-plate impact the projectile's axis
+// row came out of the release with no radial speed and flew as one rod along the axis (its
+// whole length within 0.5 mm of the axis at the rear wall) while the next row spread at 270 m/s.
 #include "solver/materials/material_point.hpp"
 #include "solver/pair/artificial_stress.hpp"
 #include "solver/pair/axisymmetric.hpp"
@@ -58,11 +71,14 @@ SPHIELD_PAIR_KERNEL PairKinematics<D> pair_kinematics(const ForceRecord<D>& a,
 /// Both halves of eq (22) and the energy partner for the pair (p, q) of one body: p's terms
 /// into sp, q's into sq. visc = Pi_pq, visc_work = Pi_pq v_pq . grad / 2 (per unit mass of the
 /// partner), fn the artificial stress factor.
+/// own_sign = -1 for a pair (p, q) whose q is p's partner's image across the axis of an
+/// axisymmetric run (see the header: the ring mass of p's own term is signed there, in the
+/// radial equation); q's half is then a ghost's and discarded.
 template <int D>
 SPHIELD_PAIR_KERNEL void momentum_energy_pair(const ForceRecord<D>& a, const ForceRecord<D>& b,
                                               const PairKinematics<D>& k, double fn, double visc,
-                                              double visc_work, ForceSums<D>& sp,
-                                              ForceSums<D>& sq) {
+                                              double visc_work, ForceSums<D>& sp, ForceSums<D>& sq,
+                                              double own_sign = 1.0) {
   constexpr auto sym = sym_index<D>;
   const double* grad = k.grad;
   const double* dv = k.dv;
@@ -75,7 +91,8 @@ SPHIELD_PAIR_KERNEL void momentum_energy_pair(const ForceRecord<D>& a, const For
     double t = -visc * grad[i];
     for (int m = 0; m < D; ++m) {
       const int c = sym(i, m);
-      double S = a.P[c] + b.P[c];  // eq (22)
+      const double own = i == 0 ? own_sign * a.P[c] : a.P[c];  // the radial row: signed
+      double S = own + b.P[c];                                 // eq (22)
       if (with_r) {
         const double rs = artificial_stress(fn, a.R[c], b.R[c]);
         S += rs;
@@ -83,7 +100,7 @@ SPHIELD_PAIR_KERNEL void momentum_energy_pair(const ForceRecord<D>& a, const For
       }
       t += S * grad[m];
       const double vg = dv[i] * grad[m];
-      pp_work += a.P[c] * vg;
+      pp_work += own * vg;
       pq_work += b.P[c] * vg;
     }
     s[i] = t;

@@ -108,9 +108,16 @@ TEST_CASE("debris reaching the rear wall is counted with its momentum and energy
   const auto frame = frame_from_particles(intact_shield(d));
   Cloud c = cloud(d);
   const std::size_t last = c.projectile.back();
-  c.particles.position[last][1] = wall_front - 0.2 * s + 0.0;  // not yet
+  const double h = c.particles.smoothing_length[last];
+  c.particles.position[last][1] = wall_front - 1.5 * h;  // in flight, beyond contact
   auto a = analyse_snapshot(c.particles, frame, PostOptions{});
   CHECK(a.debris.at_rear_wall.mass_kg == 0.0);
+  CHECK(a.debris.touching_rear_wall_mass_kg == 0.0);
+  c.particles.position[last][1] = wall_front - 0.2 * s + 0.0;  // not yet past the face...
+  a = analyse_snapshot(c.particles, frame, PostOptions{});
+  CHECK(a.debris.at_rear_wall.mass_kg == 0.0);
+  // ... but within its h of it, where contact holds a particle that strikes the wall: arrived
+  CHECK(a.debris.touching_rear_wall_mass_kg == Approx(c.particles.mass[last]).epsilon(1e-14));
   c.particles.position[last][1] = wall_front + 0.1 * s;  // at the front face
   a = analyse_snapshot(c.particles, frame, PostOptions{});
   const double m = c.particles.mass[last];
