@@ -399,3 +399,43 @@ TEST_CASE("axisymmetric contact at the axis keeps axial momentum for any smoothi
     CHECK(std::abs(sim.momentum()(1) - p0) < 1e-12 * std::abs(p0));
   }
 }
+
+TEST_CASE("axisymmetric: a uniformly compressed block exerts no radial force on the axis rows",
+          "[unit][pair][axisymmetric]") {
+  // A block of the elastic "rubber" at rest, compressed 5 % everywhere (uniform pressure p):
+  // away from its free surfaces nothing may move. The ring-mass pair sum's geometry is
+  // cancelled by the hoop term only if the images across the axis count with their signed
+  // ring mass in the radial equation (momentum_energy.hpp). With the unsigned mass the first
+  // three rows moved at 18, 33 and 9 m/s after 10 steps (9-17 % of p / (rho c), the speed a
+  // release of p gives), and in an impact the axis row flew as a rod along the axis; with the
+  // signed mass 1.5, 0.5 and 2.7 m/s, the level of the ring form's own error further out
+  // (1.5 m/s at 5.5 dx, decaying as 1/r). Bound: 3 % of p / (rho c) within 3 dx of the axis.
+  // The release from the block's surfaces (12 dx away) has not reached the rows checked.
+  using sphield::core::Dimension;
+  const auto mats = sphield::test::write_test_materials(sphield::test::temp_dir("axisrow"));
+  const double dx = 1e-3;
+  auto c = sphield::test::make_case(Dimension::axisymmetric, dx, 1.0, {{"block", "rubber"}}, mats);
+  auto ps = sphield::test::empty_set(Dimension::axisymmetric, {"block"}, dx);
+  auto all = [](double, double) { return true; };
+  const double rho = 1.05;  // the rubber's reference density is 1 kg/m^3
+  sphield::test::add_block(ps, 0.0, 24 * dx, -12 * dx, 12 * dx, dx, rho, 0, {0, 0, 0}, all, true);
+  const std::size_t n = ps.mass.size();
+  sphield::solver::Simulation sim(c, ps);
+  for (int s = 0; s < 10; ++s) sim.step();
+  REQUIRE_FALSE(sim.health().has_value());
+  const double K = 1e7 / (3 * (1 - 2 * 0.3975));
+  const double p = K * 0.05;  // Mie-Grueneisen with s = 0, Gamma = 0: p = K mu / (1 + mu) ~ K mu
+  const double scale = p / (rho * std::sqrt(K / rho));
+  double near_axis = 0;
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // the real particles (ghosts follow them)
+    const double r = sim.coordinate(0)[i];
+    if (std::abs(sim.coordinate(1)[i]) > 3 * dx || r > 3 * dx) continue;
+    near_axis = std::max(near_axis, std::abs(sim.velocity(0)[i]));
+    ++checked;
+  }
+  REQUIRE(checked == 18);  // rows 1-3, six layers
+  INFO("largest radial speed within 3 dx of the axis " << near_axis << " m/s, p / (rho c) " << scale
+                                                       << " m/s");
+  CHECK(near_axis < 0.03 * scale);
+}
