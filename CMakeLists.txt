@@ -38,22 +38,21 @@ if(SPHIELD_BUILD_TESTS)
 endif()
 
 # Version and git revision, for --version and the provenance in summary.json, post.json,
-# study.json and the reports (core/build_info.hpp). The revision is the source tree's at
-# configure time; "unknown" when the sources are not a git checkout of their own (a tarball,
-# also one unpacked inside some other repository) or git is missing.
-set(SPHIELD_GIT_REVISION "")
+# study.json and the reports (core/build_info.hpp). The revision is the source tree's at build
+# time (cmake/SphieldRevision.cmake writes generated/sphield_revision.hpp at every build, and
+# once here); "unknown" when the sources are not a git checkout of their own (a tarball, also
+# one unpacked inside some other repository) or git is missing.
 find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                  OUTPUT_VARIABLE SPHIELD_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                  RESULT_VARIABLE sphield_git_result ERROR_QUIET)
-  if(NOT sphield_git_result EQUAL 0)
-    set(SPHIELD_GIT_REVISION "")
-  endif()
-endif()
-if(NOT SPHIELD_GIT_REVISION)
-  set(SPHIELD_GIT_REVISION "unknown")
-endif()
+set(SPHIELD_REVISION_HEADER ${PROJECT_BINARY_DIR}/generated/sphield_revision.hpp)
+set(SPHIELD_REVISION_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+    -DOUTPUT=${SPHIELD_REVISION_HEADER} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/SphieldRevision.cmake)
+execute_process(COMMAND ${SPHIELD_REVISION_COMMAND})
+add_custom_target(sphield_revision ALL COMMAND ${SPHIELD_REVISION_COMMAND}
+                  BYPRODUCTS ${SPHIELD_REVISION_HEADER}
+                  COMMENT "git revision -> generated/sphield_revision.hpp" VERBATIM)
+file(STRINGS ${SPHIELD_REVISION_HEADER} sphield_revision_line REGEX "define SPHIELD_GIT_REVISION")
+string(REGEX REPLACE ".*\"(.*)\".*" "\\1" SPHIELD_GIT_REVISION "${sphield_revision_line}")
 set(SPHIELD_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 

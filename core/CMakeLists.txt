@@ -23,8 +23,9 @@ add_library(sphield_core
 )
 add_library(sphield::core ALIAS sphield_core)
 target_include_directories(sphield_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_compile_definitions(sphield_core PUBLIC
-  SPHIELD_VERSION="${PROJECT_VERSION}" SPHIELD_GIT_REVISION="${SPHIELD_GIT_REVISION}")
+target_compile_definitions(sphield_core PUBLIC SPHIELD_VERSION="${PROJECT_VERSION}")
+# The git revision: generated/sphield_revision.hpp, rewritten at every build (CMakeLists.txt).
+add_dependencies(sphield_core sphield_revision)
 # No source-tree path is compiled in: the binaries find <exe dir>/../share/sphield/materials,
 # installed or in the build tree (core/install_paths.hpp, cmake/SphieldInstall.cmake).
 target_link_libraries(sphield_core

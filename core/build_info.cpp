@@ -1,10 +1,12 @@
 #include "core/build_info.hpp"
 
+#include "sphield_revision.hpp"  // generated at build time (cmake/SphieldRevision.cmake)
+
 #ifndef SPHIELD_VERSION
 #error "SPHIELD_VERSION must be defined by the build (core/CMakeLists.txt)"
 #endif
 #ifndef SPHIELD_GIT_REVISION
-#error "SPHIELD_GIT_REVISION must be defined by the build (core/CMakeLists.txt)"
+#error "SPHIELD_GIT_REVISION must be defined by generated/sphield_revision.hpp"
 #endif
 
 namespace sphield::core {

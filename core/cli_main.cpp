@@ -7,13 +7,14 @@
 #include <cstdio>
 #include <exception>
 
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 
 namespace sphield::core {
 
 void add_version_flag(CLI::App& app) {
-  app.set_version_flag("--version", fmt::format("{} {} ({})", app.get_name(), SPHIELD_VERSION,
-                                                SPHIELD_GIT_REVISION));
+  app.set_version_flag(
+      "--version", fmt::format("{} {} ({})", app.get_name(), sphield_version(), git_revision()));
 }
 
 void print_error(const std::string& what) {

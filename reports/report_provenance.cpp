@@ -1,6 +1,7 @@
 // "Provenance": the sphield builds that made the report's inputs, the inputs, date and command.
 #include <fmt/format.h>
 
+#include "core/build_info.hpp"
 #include "reports/report_sections.hpp"
 #include "reports/text_format.hpp"
 
@@ -40,8 +41,8 @@ void provenance_table(Context& ctx, const std::vector<std::pair<std::string, std
   Table t;
   t.caption = "Provenance";
   t.header = {"item", "value"};
-  t.rows.push_back({"report made by", fmt::format("sphield-report {} (git {})", SPHIELD_VERSION,
-                                                  SPHIELD_GIT_REVISION)});
+  t.rows.push_back({"report made by", fmt::format("sphield-report {} (git {})",
+                                                  core::sphield_version(), core::git_revision())});
   if (study) {
     t.rows.push_back({"study run by", versions.study.empty()
                                           ? "- (study.json records no version)"

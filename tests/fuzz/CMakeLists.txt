@@ -25,9 +25,10 @@ add_library(sphield_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/studies/study_file.cpp
   ${sphield_fuzz_material_sources}
 )
-target_include_directories(sphield_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sphield_fuzz_readers PUBLIC
-  SPHIELD_VERSION="${PROJECT_VERSION}" SPHIELD_GIT_REVISION="${SPHIELD_GIT_REVISION}")
+target_include_directories(sphield_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}
+                           ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(sphield_fuzz_readers PUBLIC SPHIELD_VERSION="${PROJECT_VERSION}")
+add_dependencies(sphield_fuzz_readers sphield_revision)  # generated/sphield_revision.hpp
 target_compile_options(sphield_fuzz_readers PRIVATE ${sphield_fuzz_flags} -fsanitize=fuzzer-no-link)
 target_link_libraries(sphield_fuzz_readers
   PUBLIC tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5 Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/build_info.hpp"
 #include "reports/plots.hpp"
 #include "reports/png_info.hpp"
 #include "reports/report_builder.hpp"
@@ -349,7 +350,7 @@ TEST_CASE("sphield-report of a single composite-shield run: every figure, self-c
   CHECK(count_of(text, "<svg role=\"img\"") == 2);
   CHECK(count_of(text, "<figure") == 5);
   CHECK_THAT(text, Catch::Contains("CFRP-AS4-3501-6") && Catch::Contains("Ryan et al. 2007"));
-  CHECK_THAT(text, Catch::Contains(SPHIELD_GIT_REVISION));
+  CHECK_THAT(text, Catch::Contains(sphield::core::git_revision()));
   // Provenance of the inputs: summary.json's and post.json's sphield_version and git_revision.
   CHECK_THAT(text, Catch::Contains("sphield-solve 0.1.0 (git aaaa111)"));
   CHECK_THAT(text, Catch::Contains("sphield-post 0.1.0 (git bbbb222)"));
