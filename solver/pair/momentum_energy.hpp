@@ -24,16 +24,17 @@
 // part is sigma_i / (2 pi r_i rho_i^2) sum_j m_j grad W_ij with ring masses m_j = 2 pi r_j
 // rho_j A_j: (sigma_i / (rho_i r_i)) sum_j A_j r_j grad W_ij, which is sigma_i / (rho_i r_i)
 // e_r (plus the free-surface term) only if the images across the axis, at r_j < 0, count with
-// their signed ring mass. Their stored mass is the source's, 2 pi |r_j| rho A_j, so a pair with
-// an image across the axis takes its partner's own term with own_sign = -1 (its P_j term,
-// m_j sigma_j / (2 pi |r_j| rho_j^2) = A_j sigma_j / rho_j, does not depend on the sign). Only
-// the radial equation takes the sign: in the axial one sum_j A_j |r_j| d_z W_ij vanishes for a
-// uniform field either way, and the unsigned form keeps the axial momentum exactly (the pairs
-// (i, image of j) and (j, image of i) cancel). With
-// +1 a uniform stress pushed the particles next to the axis outwards under compression and
-// pulled them onto it under tension: in a 7 km/s sphere-on-plate impact the projectile's axis
-// row came out of the release with no radial speed and flew as one rod along the axis (its
-// whole length within 0.5 mm of the axis at the rear wall) while the next row spread at 270 m/s.
+// their signed ring mass. Their stored mass is the source's, 2 pi |r_j| rho A_j, so particle i's
+// pair with an image across the axis takes i's own term with own_sign = -1 (the image's P_j
+// term, m_j sigma_j / (2 pi |r_j| rho_j^2) = A_j sigma_j / rho_j, does not depend on the sign).
+// Only the radial equation takes the sign: in the axial one sum_j A_j |r_j| d_z W_ij vanishes
+// for a uniform field either way, and the unsigned form keeps the axial momentum exactly (the
+// pairs (i, image of j) and (j, image of i) cancel). With +1 a uniform stress moved the rows
+// next to the axis (a block compressed 5 %: 18, 33 and 9 m/s in the first three rows after 10
+// steps; with the sign 1.5, 0.5 and 2.7 m/s), and in a 7 km/s sphere-on-plate impact the
+// projectile's axis row came out of the release with no radial speed and flew as one rod along
+// the axis (its whole length within 0.5 mm of the axis at the rear wall) while the next row
+// spread at 270 m/s.
 #include "solver/materials/material_point.hpp"
 #include "solver/pair/artificial_stress.hpp"
 #include "solver/pair/axisymmetric.hpp"
