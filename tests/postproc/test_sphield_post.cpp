@@ -15,7 +15,6 @@
 #include <sstream>
 #include <string>
 
-#include "core/build_info.hpp"
 #include "core/case.hpp"
 #include "core/particle_file.hpp"
 #include "sequence.hpp"
@@ -155,10 +154,16 @@ TEST_CASE("sphield-post on a synthesised run directory", "[unit]") {
   CHECK(j.at("snapshots") == 13);
   CHECK(j.at("warnings").empty());  // the frame came from the case text
   CHECK(j.at("solver_status") == "completed");
-  // Provenance: this build's version and revision (was written empty before).
+  // Provenance: this build's version and revision (was written empty before). The revision is
+  // the one the binary reports (`sphield-post --version`: "sphield-post 0.1.0 (rev)"): a build
+  // of some targets after a commit leaves this test binary with an older one.
   CHECK(j.at("sphield_version") == SPHIELD_VERSION);
   CHECK_FALSE(j.at("sphield_version").get<std::string>().empty());
-  CHECK(j.at("git_revision") == sphield::core::git_revision());
+  const auto version = run("--version", scratch.dir).out;
+  const auto open = version.find('(');
+  const auto close = version.find(')', open);
+  REQUIRE(close != std::string::npos);
+  CHECK(j.at("git_revision") == version.substr(open + 1, close - open - 1));
   CHECK_FALSE(j.at("git_revision").get<std::string>().empty());
 
   const std::string csv = slurp(run_dir / "post" / "fragments.csv");

@@ -11,12 +11,12 @@
 #include <vtkPointData.h>
 
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "core/build_info.hpp"
 #include "reports/plots.hpp"
 #include "reports/png_info.hpp"
 #include "reports/report_builder.hpp"
@@ -350,7 +350,18 @@ TEST_CASE("sphield-report of a single composite-shield run: every figure, self-c
   CHECK(count_of(text, "<svg role=\"img\"") == 2);
   CHECK(count_of(text, "<figure") == 5);
   CHECK_THAT(text, Catch::Contains("CFRP-AS4-3501-6") && Catch::Contains("Ryan et al. 2007"));
-  CHECK_THAT(text, Catch::Contains(sphield::core::git_revision()));
+  // The revision the binary reports ("sphield-report 0.1.0 (rev)"): a build of some targets
+  // after a commit leaves this test binary with an older one than sphield-report.
+  std::string version;
+  if (FILE* pipe = popen((report_binary.string() + " --version").c_str(), "r")) {
+    char buffer[256];
+    while (fgets(buffer, sizeof buffer, pipe) != nullptr) version += buffer;
+    pclose(pipe);
+  }
+  const auto open = version.find('(');
+  const auto close = version.find(')', open);
+  REQUIRE(close != std::string::npos);
+  CHECK_THAT(text, Catch::Contains("(git " + version.substr(open + 1, close - open - 1) + ")"));
   // Provenance of the inputs: summary.json's and post.json's sphield_version and git_revision.
   CHECK_THAT(text, Catch::Contains("sphield-solve 0.1.0 (git aaaa111)"));
   CHECK_THAT(text, Catch::Contains("sphield-post 0.1.0 (git bbbb222)"));
