@@ -39,8 +39,11 @@ SPHIELD_PAIR_KERNEL void contact_pair(const ForceRecord<D>& a, const ForceRecord
     sp.acc[d] += b.mass * (-visc * grad[d] + c * grad[d]);
     sq.acc[d] += a.mass * (visc * grad[d] - c * grad[d]);
     dvg += k.dv[d] * grad[d];
-    own_work += own * k.dv[d] * grad[d];
+    own_work += a.contact_pressure * k.dv[d] * grad[d];
   }
+  // Across the axis the signed radial term's change of force does work on v_p,r alone, which
+  // the internal energy takes back (kinetic + internal energy exact, momentum_energy.hpp).
+  if (own_sign < 0) own_work -= 2.0 * a.contact_pressure * grad[0] * a.v[0];
   sp.de += b.mass * (visc_work - own_work);
   sq.de += a.mass * (visc_work - b.contact_pressure * dvg);
 }

@@ -88,12 +88,14 @@ SPHIELD_PAIR_KERNEL void momentum_energy_pair(const ForceRecord<D>& a, const For
   double r_work = 0;  // fn (R_p + R_q) : v_pq (x) grad
   double s[D];
   double pp_work = 0, pq_work = 0;  // P_p : v_pq (x) grad, P_q : v_pq (x) grad
+  double own_radial = 0;            // (P_p . grad)_r, across the axis only
   for (int i = 0; i < D; ++i) {
     double t = -visc * grad[i];
     for (int m = 0; m < D; ++m) {
       const int c = sym(i, m);
       const double own = i == 0 ? own_sign * a.P[c] : a.P[c];  // the radial row: signed
       double S = own + b.P[c];                                 // eq (22)
+      if (i == 0 && own_sign < 0) own_radial += a.P[c] * grad[m];
       if (with_r) {
         const double rs = artificial_stress(fn, a.R[c], b.R[c]);
         S += rs;
@@ -101,7 +103,7 @@ SPHIELD_PAIR_KERNEL void momentum_energy_pair(const ForceRecord<D>& a, const For
       }
       t += S * grad[m];
       const double vg = dv[i] * grad[m];
-      pp_work += own * vg;
+      pp_work += a.P[c] * vg;
       pq_work += b.P[c] * vg;
     }
     s[i] = t;
@@ -110,7 +112,10 @@ SPHIELD_PAIR_KERNEL void momentum_energy_pair(const ForceRecord<D>& a, const For
     sp.acc[i] += b.mass * s[i];
     sq.acc[i] -= a.mass * s[i];
   }
-  // Energy: exact partner of the momentum equation, -P_p : m_q v_pq (x) grad (q: mirror).
+  // Energy: exact partner of the momentum equation, -P_p : m_q v_pq (x) grad (q: mirror); across
+  // the axis the signed radial term changes p's force by -2 m_q (P_p . grad)_r, whose work on
+  // v_p,r the internal energy takes back, so kinetic + internal energy stay exact.
+  pp_work -= 2.0 * own_radial * a.v[0];
   sp.de += b.mass * (visc_work - 0.5 * r_work - pp_work);
   sq.de += a.mass * (visc_work - 0.5 * r_work - pq_work);
 }

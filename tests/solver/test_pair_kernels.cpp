@@ -393,10 +393,18 @@ TEST_CASE("axisymmetric contact at the axis keeps axial momentum for any smoothi
     for (auto& h : ps.smoothing_length) h = factor * dx;
     sphield::solver::Simulation sim(c, ps);
     const double p0 = sim.momentum()(1);
+    const double e0 = sim.energy().total();
     for (int s = 0; s < 30; ++s) sim.step();
     REQUIRE_FALSE(sim.health().has_value());
     INFO("smoothing_length_factor " << factor);
     CHECK(std::abs(sim.momentum()(1) - p0) < 1e-12 * std::abs(p0));
+    // Energy: the pair terms with the images across the axis keep kinetic + internal energy to
+    // the time integration's error (the signed radial term's work is taken back by e): 7.8e-4
+    // and 1.4e-3 here, as with the unsigned images; an energy term signed like the force gave
+    // 1.2e-2 and 2.8e-2. Bound 3e-3.
+    const double drift = std::abs(sim.energy().total() - e0) / e0;
+    INFO("relative energy change " << drift);
+    CHECK(drift < 3e-3);
   }
 }
 
