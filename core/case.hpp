@@ -92,6 +92,10 @@ struct SolverSettings {
   /// Molten metal (T at or above its melting curve) carries at most a tenth of its spall
   /// strength ([failure].tension_cutoff) as hydrostatic tension (metal_damage model).
   bool molten_spall = true;
+  /// Bodies at rest (no velocity, stress or rate, uniform state) skip the pair passes until a
+  /// particle of another body comes within list reach (Simulation::rest_bodies): their rates
+  /// are exactly zero meanwhile, so the results are the same bit for bit.
+  bool skip_resting_bodies = true;
 };
 
 struct OutputSettings {

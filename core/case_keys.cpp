@@ -151,6 +151,12 @@ std::vector<KeyDeclaration> solver_keys() {
        "least an order of magnitude), so that molten debris breaks up instead of holding "
        "together. Needs solver.shock_heating for debris to melt "
        "(docs/validation.md, \"Molten debris\")."},
+      {"solver.skip_resting_bodies", none, "bool", "true", "",
+       "A body that starts at rest (no velocity, stress or rate, a uniform state: a shield "
+       "layer before the debris comes) is left out of the pair passes until a particle of "
+       "another body comes within its neighbour-list reach. Its rates are exactly zero "
+       "meanwhile, so the results are the same bit for bit; false computes every body at "
+       "every step (docs/architecture.md, \"Resting bodies\")."},
   };
 }
 

@@ -260,6 +260,7 @@ void read_solver(const toml::table& table, const std::filesystem::path& file, Ca
   s.stop_when_settled = r.boolean("stop_when_settled");
   s.shock_heating = r.boolean("shock_heating");
   s.molten_spall = r.boolean("molten_spall");
+  s.skip_resting_bodies = r.boolean("skip_resting_bodies");
   if (s.hourglass_stiffness > 0 &&
       (c.dimension == Dimension::axisymmetric || c.symmetry != Symmetry::none)) {
     r.fail("hourglass_stiffness",

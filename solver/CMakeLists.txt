@@ -21,6 +21,7 @@ add_library(sphield_solver
   simulation.cpp
   simulation_boundaries.cpp
   simulation_diagnostics.cpp
+  simulation_resting.cpp
   run_output.cpp
   verdict_monitor.cpp
 )

@@ -421,6 +421,9 @@ class RunWriter {
     j["particle_steps_per_second"] =
         wall > 0 ? steps_here * static_cast<double>(sim_.size()) / wall : 0.0;
     j["mean_neighbours"] = sim_.mean_neighbours();
+    // solver.skip_resting_bodies: particle-steps of resting bodies, left out of the pair passes
+    // (this invocation).
+    j["resting_particle_steps"] = sim_.resting_particle_steps();
     j["dimension"] = core::to_string(c_.dimension);
     j["energy"] = {{"initial_j", e0},
                    {"final_j", eb.total()},

@@ -207,6 +207,7 @@ void Simulation::rebuild_neighbours() {
       std::copy(upper.begin(), upper.end(), nbr_.indices.begin() + w);
     }
   }
+  trim_resting_lists();
   ++rebuilds_;
   for (int d = 0; d < 3; ++d) x_build_[d].resize(n_);
 #pragma omp parallel for schedule(static)
@@ -449,6 +450,7 @@ void Simulation::compute_dt() {
 }
 
 void Simulation::compute_initial_rates() {
+  body_resting_.clear();  // every body's rates from all its pairs, then which bodies rest
   apply_mirror_velocities();
   rebuild_neighbours();
   run_gradient_pass();
@@ -458,6 +460,7 @@ void Simulation::compute_initial_rates() {
   run_force_pass();
   hourglass_pass();
   compute_dt();
+  find_resting_bodies();
 }
 
 double Simulation::step(double limit) {
@@ -518,6 +521,7 @@ double Simulation::step(double limit) {
     refresh_ghost_kinematics();
   }
   if (verify_neighbours_) pairs_missed_ += count_missing_pairs();
+  resting_particle_steps_ += resting_particles_;
   auto& a_old = a_old_;
   for (int d = 0; d < dim_; ++d) a_old[d].resize(n_);
 #pragma omp parallel for schedule(static)
@@ -598,6 +602,7 @@ Simulation Simulation::from_checkpoint(const core::Case& c, const std::filesyste
   // the neighbour list, as the uninterrupted run does after writing its checkpoint.
   s.force_rebuild_ = true;
   for (int d = 0; d < 3; ++d) s.x_build_[d] = s.x_[d];
+  s.find_resting_bodies();  // from the checkpoint's rates, as the run's start decided them
   return s;
 }
 

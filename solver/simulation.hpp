@@ -88,6 +88,13 @@ class Simulation {
   /// neighbour list lacks, by a search with one radius over all particles.
   void verify_neighbour_lists(bool on) { verify_neighbours_ = on; }
   [[nodiscard]] std::uint64_t neighbour_pairs_missed() const { return pairs_missed_; }
+  /// solver.skip_resting_bodies (solver/simulation_resting.cpp): the particles of bodies still
+  /// at rest as the run began, left out of the pair passes at the last rebuild, and the
+  /// particle-steps so left out in this process.
+  [[nodiscard]] std::size_t resting_particles() const { return resting_particles_; }
+  [[nodiscard]] std::uint64_t resting_particle_steps() const { return resting_particle_steps_; }
+  /// Whether particle i (current order; ghosts included) belongs to a resting body.
+  [[nodiscard]] bool resting(std::size_t i) const;
 
   [[nodiscard]] EnergyBudget energy() const;
   /// Total linear momentum (kg m/s); axisymmetric: only the axial (y) component is meaningful.
@@ -220,6 +227,16 @@ class Simulation {
   std::uint64_t pairs_missed_ = 0;
   [[nodiscard]] std::uint64_t count_missing_pairs() const;
   bool force_rebuild_ = true;
+  // solver.skip_resting_bodies: per body, whether it rests (empty: none does). Decided from
+  // the rates of compute_initial_rates() or of a checkpoint; a resting body's particles get
+  // empty lists at each rebuild until it wakes, which it does for good
+  // (solver/simulation_resting.cpp).
+  std::vector<std::uint8_t> body_resting_;
+  std::size_t resting_particles_ = 0;
+  std::uint64_t resting_particle_steps_ = 0;
+  std::vector<std::uint32_t> trimmed_offsets_, trimmed_indices_;  // trim_resting_lists' work
+  void find_resting_bodies();
+  void trim_resting_lists();
 
   double time_ = 0;
   std::uint64_t step_ = 0;

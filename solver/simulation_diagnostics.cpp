@@ -50,6 +50,8 @@ std::uint64_t Simulation::count_missing_pairs() const {
       double r2 = 0;
       for (int d = 0; d < dim_; ++d) r2 += (x_[d][i] - x_[d][j]) * (x_[d][i] - x_[d][j]);
       const double support = 0.5 * kernel_support * (h_[i] + h_[j]);
+      // Two particles of resting bodies are left out of the lists on purpose.
+      if (resting(i) && resting(j)) continue;
       if (r2 < support * support && !std::binary_search(mine.begin(), mine.end(), j)) ++missed;
     }
   }

@@ -151,6 +151,7 @@ force_correction = true
 stop_when_settled = true
 shock_heating = false
 molten_spall = false
+skip_resting_bodies = false
 
 [output]
 snapshot_every = "2 us"
@@ -304,6 +305,7 @@ TEST_CASE("a full case reads back field by field", "[unit]") {
   CHECK(c.solver.force_correction);
   CHECK_FALSE(c.solver.shock_heating);  // both on by default
   CHECK_FALSE(c.solver.molten_spall);
+  CHECK_FALSE(c.solver.skip_resting_bodies);  // on by default
 
   CHECK(close(c.output.snapshot_every_s, 2e-6));
   CHECK_FALSE(c.output.vtk);
@@ -348,6 +350,7 @@ TEST_CASE("omitted keys take the declared defaults, which match the structs'", "
   CHECK(c.solver.force_correction == s.force_correction);
   CHECK(c.solver.shock_heating == s.shock_heating);
   CHECK(c.solver.molten_spall == s.molten_spall);
+  CHECK(c.solver.skip_resting_bodies == s.skip_resting_bodies);
   const sphield::core::OutputSettings o;
   CHECK(close(c.output.snapshot_every_s, o.snapshot_every_s));
   CHECK(c.output.vtk == o.vtk);

@@ -13,6 +13,7 @@ sphield_add_tests(sphield-tests-solver
     test_heat_conduction.cpp
     test_thread_governor.cpp
     test_verdict_monitor.cpp
+    test_resting_bodies.cpp
   LIBS sphield::solver sphield::geometry)
 
 # Material models of the seed (metals eqs 1-8, composites eqs 9-16).
