@@ -342,7 +342,11 @@ void Simulation::update_materials(double dt) {
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Mat3& L = L_[i];
-    if (dt > 0) {
+    const auto b = static_cast<std::size_t>(body_[i]);
+    // A particle of a resting body (simulation_resting.cpp): L = 0, and the update would leave
+    // its density, h, F and material state as they are; its sound speed is its body's at rest.
+    const bool rest = !body_resting_.empty() && body_resting_[b] != 0;
+    if (dt > 0 && !rest) {
       // Density floor rho_init (h0 / h_max)^d = rho_init / 2^d: below it a particle's volume
       // m / rho exceeds what its kernel (h <= 2 h0) can cover, and as a neighbour it would weigh
       // V_j (v_j - v_i) grad W far too much - expanded debris (rho ~ rho0 / 100) re-compressed on
@@ -354,28 +358,32 @@ void Simulation::update_materials(double dt) {
         h_[i] = std::clamp(h_[i] * std::exp(dt * div_plane / dim_), 0.5 * h0_[i], 2.0 * h0_[i]);
       }
     }
-    if (!F_.empty() && dt > 0) {
+    if (!F_.empty() && dt > 0 && !rest) {
       // Deformation gradient since the start, F' = L F, by the midpoint (Cayley) rule.
       const Mat3 half = 0.5 * dt * L;
       F_[i] = (Mat3::Identity() - half).inverse() * ((Mat3::Identity() + half) * F_[i]);
     }
-    StepInput in;
-    in.velocity_gradient = L;
-    in.dt = dt;
-    in.density = rho_[i];
-    in.specific_internal_energy = e_[i] + 0.5 * dt * de_[i];  // predicted e^{n+1}
-    in.conduction_heating = thermal_ ? cond_[i] : 0.0;
-    // solver.shock_heating: the artificial viscosity's heating of e (the shock's entropy; the
-    // rest of de is the stress work the material model accounts for itself) raises its
-    // temperature.
-    in.shock_heating = shock_heating ? visc_heat_[i] : 0.0;
-    in.molten_spall = molten_spall;
-    // The material's thermal dissipation d_T = kappa |grad T|^2 / T (eq 8) takes its own kappa:
-    // solver.heat_conduction's factor on kappa enters through this product.
-    in.temperature_gradient_sq = thermal_ ? case_.solver.heat_conduction * grad_t2_[i] : 0.0;
     MaterialPoint& mp = state_[i];
-    const auto& mat = body_material_[static_cast<std::size_t>(body_[i])];
-    cs_[i] = std::visit([&](const auto& model) { return model.update(in, mp); }, mat.model);
+    if (rest) {
+      cs_[i] = body_rest_sound_speed_[b];
+    } else {
+      StepInput in;
+      in.velocity_gradient = L;
+      in.dt = dt;
+      in.density = rho_[i];
+      in.specific_internal_energy = e_[i] + 0.5 * dt * de_[i];  // predicted e^{n+1}
+      in.conduction_heating = thermal_ ? cond_[i] : 0.0;
+      // solver.shock_heating: the artificial viscosity's heating of e (the shock's entropy; the
+      // rest of de is the stress work the material model accounts for itself) raises its
+      // temperature.
+      in.shock_heating = shock_heating ? visc_heat_[i] : 0.0;
+      in.molten_spall = molten_spall;
+      // The material's thermal dissipation d_T = kappa |grad T|^2 / T (eq 8) takes its own
+      // kappa: solver.heat_conduction's factor on kappa enters through this product.
+      in.temperature_gradient_sq = thermal_ ? case_.solver.heat_conduction * grad_t2_[i] : 0.0;
+      const auto& mat = body_material_[b];
+      cs_[i] = std::visit([&](const auto& model) { return model.update(in, mp); }, mat.model);
+    }
     p_[i] = mp.pressure;
     failed_[i] = mp.failed ? 1 : 0;
     temp_[i] = mp.temperature;

@@ -232,6 +232,7 @@ class Simulation {
   // empty lists at each rebuild until it wakes, which it does for good
   // (solver/simulation_resting.cpp).
   std::vector<std::uint8_t> body_resting_;
+  std::vector<double> body_rest_sound_speed_;  // by body: the sound speed of its state at rest
   std::size_t resting_particles_ = 0;
   std::uint64_t resting_particle_steps_ = 0;
   std::vector<std::uint32_t> trimmed_offsets_, trimmed_indices_;  // trim_resting_lists' work

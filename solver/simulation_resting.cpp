@@ -10,7 +10,8 @@
 // temperature differences and the viscosity (v_ij . x_ij = 0) all vanish. So a resting
 // particle's rates are those of a particle with no neighbours at all - zero, and the signal
 // speed 2 c that c_i + c_j gives among equal particles - and its material update with a zero
-// velocity gradient leaves its state as it is. Emptying its list therefore changes nothing, as
+// velocity gradient leaves its state as it is (so the update is skipped too, its sound speed
+// taken from the body's state at rest). Emptying its list therefore changes nothing, as
 // long as no listed pair joins it to a particle that is not at rest: such a pair is looked for
 // at every rebuild (the list holds every pair that can come inside the kernel support before
 // the next rebuild), and its resting body wakes for good. The verification test "resting
@@ -19,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <variant>
 #include <vector>
 
 #include "solver/simulation.hpp"
@@ -70,6 +72,20 @@ void Simulation::find_resting_bodies() {
   }
   if (std::find(rest.begin(), rest.end(), 1) == rest.end()) return;
   body_resting_ = std::move(rest);
+  // The sound speed the material update gives the state at rest (the same for every particle
+  // of the body), for the steps that skip the update.
+  body_rest_sound_speed_.assign(nbody, 0.0);
+  for (std::size_t b = 0; b < nbody; ++b) {
+    if (!body_resting_[b]) continue;
+    const auto r = static_cast<std::size_t>(first[b]);
+    MaterialPoint mp = state_[r];
+    StepInput in;
+    in.density = rho_[r];
+    in.specific_internal_energy = e_[r];
+    in.molten_spall = case_.solver.molten_spall;
+    body_rest_sound_speed_[b] = std::visit([&](const auto& model) { return model.update(in, mp); },
+                                           body_material_[b].model);
+  }
   // The lists of compute_initial_rates() serve until the next rebuild: trimmed now (a restart
   // has none yet; its first step rebuilds).
   if (nbr_.offsets.size() == n_ + 1 && nbr_upper_.size() == n_) trim_resting_lists();
