@@ -22,6 +22,7 @@ add_library(sphield_solver
   simulation_boundaries.cpp
   simulation_diagnostics.cpp
   simulation_resting.cpp
+  simulation_materials.cpp
   run_output.cpp
   verdict_monitor.cpp
 )
