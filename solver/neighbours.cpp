@@ -115,7 +115,7 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, double radiu
 }
 
 void build_neighbour_list(const PointsView& p, std::size_t n_query, const double* reach,
-                          NeighbourList& out) {
+                          NeighbourList& out, const std::uint8_t* skip) {
   const auto npts = static_cast<std::int64_t>(p.size);
   double reach_max = 0;
   bool positive = true;
@@ -247,7 +247,7 @@ void build_neighbour_list(const PointsView& p, std::size_t n_query, const double
     for (std::size_t i = lo; i < hi; ++i) {
       // Deterministic order within each particle's list: by cell, then by index within a cell.
       const std::size_t before = used;
-      used = visit(i, buffer, used);
+      if (!(skip && skip[i])) used = visit(i, buffer, used);
       out.offsets[i + 1] = static_cast<std::uint32_t>(used - before);
     }
 #pragma omp barrier

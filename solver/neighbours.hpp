@@ -40,8 +40,10 @@ struct PointsView {
 /// eq (20): the particle sums run over these candidates only, the kernel having compact support
 /// (W = 0 for |x_ij| >= 2 h_ij, eq (17)'s first requirement, h_ij = (h_i + h_j) / 2):
 /// reach_i = h_i (1 + skin) lists every pair within it with a skin.
+/// skip (optional, one flag per query particle): a flagged particle gets an empty list (the
+/// others' lists are the same with or without it: solver.skip_resting_bodies).
 void build_neighbour_list(const PointsView& points, std::size_t n_query, const double* reach,
-                          NeighbourList& out);
+                          NeighbourList& out, const std::uint8_t* skip = nullptr);
 
 /// The same with one radius for every pair (reach = radius / 2 for every point).
 void build_neighbour_list(const PointsView& points, std::size_t n_query, double radius,

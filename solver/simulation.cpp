@@ -182,7 +182,12 @@ void Simulation::rebuild_neighbours() {
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n_all; ++i)
     reach_[static_cast<std::size_t>(i)] = reach_factor * h_[static_cast<std::size_t>(i)];
-  build_neighbour_list(pts, n_, reach_.data(), nbr_);
+  // Resting bodies' particles get no list; the others' lists are looked through for a
+  // resting partner, whose body wakes and needs its lists (rare: once a body).
+  do {
+    build_neighbour_list(pts, n_, reach_.data(), nbr_,
+                         body_resting_.empty() ? nullptr : resting_mask());
+  } while (wake_touched_bodies());
   // Each list as its partners j < i, then j > i, each part in the list's order (see nbr_upper_;
   // the list is symmetric among real particles, ghosts have the highest indices).
   nbr_upper_.resize(n_);

@@ -236,8 +236,14 @@ class Simulation {
   std::size_t resting_particles_ = 0;
   std::uint64_t resting_particle_steps_ = 0;
   std::vector<std::uint32_t> trimmed_offsets_, trimmed_indices_;  // trim_resting_lists' work
+  std::vector<std::uint8_t> resting_mask_;  // per real particle, for the list build
   void find_resting_bodies();
   void trim_resting_lists();
+  /// The resting particles (real), as the list build's skip mask.
+  [[nodiscard]] const std::uint8_t* resting_mask();
+  /// Wakes every resting body that a particle not at rest lists (real or ghost partner);
+  /// whether any woke.
+  [[nodiscard]] bool wake_touched_bodies();
 
   double time_ = 0;
   std::uint64_t step_ = 0;

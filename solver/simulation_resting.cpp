@@ -131,13 +131,20 @@ void Simulation::trim_resting_lists() {
     body_resting_.clear();
     return;
   }
-  // The resting particles' lists become empty; the others keep theirs, in order.
+  // The resting particles' lists become empty (a rebuild's lists are already: the build skips
+  // them); the others keep theirs, in order.
   auto& offsets = nbr_.offsets;
+  bool listed = false;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!resting(i)) continue;
+    ++resting_particles_;
+    listed = listed || offsets[i + 1] > offsets[i];
+  }
+  if (!listed) return;
   trimmed_offsets_.resize(n_ + 1);
   trimmed_offsets_[0] = 0;
   for (std::size_t i = 0; i < n_; ++i) {
     const bool rest = resting(static_cast<std::uint32_t>(i));
-    if (rest) ++resting_particles_;
     trimmed_offsets_[i + 1] = trimmed_offsets_[i] + (rest ? 0 : offsets[i + 1] - offsets[i]);
   }
   trimmed_indices_.resize(trimmed_offsets_[n_]);
@@ -155,6 +162,52 @@ void Simulation::trim_resting_lists() {
   }
   offsets.swap(trimmed_offsets_);
   nbr_.indices.swap(trimmed_indices_);
+}
+
+const std::uint8_t* Simulation::resting_mask() {
+  resting_mask_.resize(n_);
+  const auto n = static_cast<std::int64_t>(n_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    resting_mask_[i] = body_resting_[static_cast<std::size_t>(body_[i])];
+  }
+  return resting_mask_.data();
+}
+
+bool Simulation::wake_touched_bodies() {
+  if (body_resting_.empty()) return false;
+  // The list is symmetric, and a resting particle's pair with a ghost of a moving one is seen
+  // from the moving one's list as its pair with the resting particle's ghost (an image exists
+  // for every particle within the largest pair radius of a mirror): the lists of the particles
+  // not at rest hold every pair that joins them to a resting one.
+  const auto n = static_cast<std::int64_t>(n_);
+  std::vector<std::uint8_t> wake(body_resting_.size(), 0);
+#pragma omp parallel
+  {
+    std::vector<std::uint8_t> mine(body_resting_.size(), 0);
+#pragma omp for schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      if (resting(i)) continue;
+      for (auto k = nbr_.offsets[i]; k < nbr_.offsets[i + 1]; ++k) {
+        const std::uint32_t j = nbr_.indices[k];
+        if (resting(j)) mine[static_cast<std::size_t>(body_[j])] = 1;
+      }
+    }
+#pragma omp critical
+    for (std::size_t b = 0; b < mine.size(); ++b) wake[b] |= mine[b];
+  }
+  bool woke = false;
+  for (std::size_t b = 0; b < wake.size(); ++b) {
+    if (wake[b] && body_resting_[b]) {
+      body_resting_[b] = 0;
+      woke = true;
+    }
+  }
+  if (std::find(body_resting_.begin(), body_resting_.end(), 1) == body_resting_.end())
+    body_resting_.clear();
+  return woke;
 }
 
 bool Simulation::resting(std::size_t i) const {
