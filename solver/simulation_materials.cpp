@@ -25,7 +25,8 @@ void Simulation::update_materials(double dt) {
   const bool vary_h = case_.solver.variable_smoothing_length;
   const bool shock_heating = case_.solver.shock_heating;
   const bool molten_spall = case_.solver.molten_spall;
-#pragma omp parallel for schedule(static)
+  // Dynamic chunks: resting particles (simulation_resting.cpp) skip the model and cost little.
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Mat3& L = L_[i];

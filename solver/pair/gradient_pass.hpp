@@ -140,7 +140,8 @@ void gradient_pass(const PassInput& in, PairLists& lists, const GradientOutput& 
   auto& sums_store = lists.gradient_sums<D>();
   sums_store.resize(n);
   // One block of consecutive particles per thread (any partition gives the same sums).
-  partition_blocks(n, static_cast<std::size_t>(std::max(1, omp_get_max_threads())), lists.blocks);
+  partition_blocks(n, static_cast<std::size_t>(std::max(1, omp_get_max_threads())),
+                   nbr.offsets.data(), lists.blocks);
 
   const GradientSource<Isa, D> source{rec,
                                       &kernel,

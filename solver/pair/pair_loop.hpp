@@ -26,11 +26,23 @@
 
 namespace sphield::solver::pair {
 
-/// One block per thread: block b holds the particles [bounds[b], bounds[b + 1]) of n.
+/// One block per thread: block b holds the particles [bounds[b], bounds[b + 1]) of n, with
+/// about the same work each, a particle's work being its list entries plus one (offsets: the
+/// neighbour list's, n + 1 of them), so that particles with empty lists (resting bodies) do not
+/// leave a thread idle. Any partition gives the same sums.
 SPHIELD_PAIR_KERNEL void partition_blocks(std::size_t n, std::size_t blocks,
+                                          const std::uint32_t* offsets,
                                           std::vector<std::uint32_t>& bounds) {
   bounds.resize(blocks + 1);
-  for (std::size_t b = 0; b <= blocks; ++b) bounds[b] = static_cast<std::uint32_t>(n * b / blocks);
+  const std::uint64_t total = offsets[n] - offsets[0] + n;
+  bounds[0] = 0;
+  std::size_t i = 0;
+  for (std::size_t b = 1; b < blocks; ++b) {
+    const std::uint64_t target = total * b / blocks;
+    while (i < n && (offsets[i] - offsets[0]) + i < target) ++i;
+    bounds[b] = static_cast<std::uint32_t>(i);
+  }
+  bounds[blocks] = static_cast<std::uint32_t>(n);
 }
 
 /// Runs the pass given by source, term and finish over the blocks `bounds` (one per thread),
