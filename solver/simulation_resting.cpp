@@ -94,43 +94,13 @@ void Simulation::find_resting_bodies() {
 void Simulation::trim_resting_lists() {
   resting_particles_ = 0;
   if (body_resting_.empty()) return;
-  const auto resting = [&](std::uint32_t j) { return body_resting_[body_[j]] != 0; };
+  // Wake every resting body that a particle not at rest lists; again while any woke, as a
+  // woken body may touch another resting one (its full lists are looked through next).
+  while (wake_touched_bodies()) {
+  }
+  if (body_resting_.empty()) return;
+  const auto resting = [&](std::size_t j) { return body_resting_[body_[j]] != 0; };
   const auto n = static_cast<std::int64_t>(n_);
-  // Wake every resting body one of whose particles lists a particle (real or ghost) of a body
-  // that is not at rest; again while any woke, as a woken body may touch another resting one.
-  // (The list is symmetric, and a ghost's partner is listed by the ghost's source with the
-  // partner's image: the resting particles' own lists hold every such pair.)
-  for (bool woke = true; woke;) {
-    woke = false;
-    std::vector<std::uint8_t> wake(body_resting_.size(), 0);
-#pragma omp parallel
-    {
-      std::vector<std::uint8_t> mine(body_resting_.size(), 0);
-#pragma omp for schedule(static)
-      for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::uint32_t>(ii);
-        if (!resting(i) || mine[static_cast<std::size_t>(body_[i])]) continue;
-        for (auto k = nbr_.offsets[i]; k < nbr_.offsets[i + 1]; ++k) {
-          if (!resting(nbr_.indices[k])) {
-            mine[static_cast<std::size_t>(body_[i])] = 1;
-            break;
-          }
-        }
-      }
-#pragma omp critical
-      for (std::size_t b = 0; b < mine.size(); ++b) wake[b] |= mine[b];
-    }
-    for (std::size_t b = 0; b < wake.size(); ++b) {
-      if (wake[b] && body_resting_[b]) {
-        body_resting_[b] = 0;
-        woke = true;
-      }
-    }
-  }
-  if (std::find(body_resting_.begin(), body_resting_.end(), 1) == body_resting_.end()) {
-    body_resting_.clear();
-    return;
-  }
   // The resting particles' lists become empty (a rebuild's lists are already: the build skips
   // them); the others keep theirs, in order.
   auto& offsets = nbr_.offsets;
@@ -144,7 +114,7 @@ void Simulation::trim_resting_lists() {
   trimmed_offsets_.resize(n_ + 1);
   trimmed_offsets_[0] = 0;
   for (std::size_t i = 0; i < n_; ++i) {
-    const bool rest = resting(static_cast<std::uint32_t>(i));
+    const bool rest = resting(i);
     trimmed_offsets_[i + 1] = trimmed_offsets_[i] + (rest ? 0 : offsets[i + 1] - offsets[i]);
   }
   trimmed_indices_.resize(trimmed_offsets_[n_]);
